@@ -1,0 +1,63 @@
+"""Argument checks shared by every layer: each error names the argument, what was
+expected and what came."""
+
+from __future__ import annotations
+
+import numbers
+
+import numpy as np
+
+
+def as_vector3(value, name: str, *, nonzero: bool = False, nonnegative: bool = False) -> tuple[float, float, float]:
+    """Return ``value`` as a tuple of three finite floats, or raise naming ``name``."""
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be 3 numbers, got {value!r}") from None
+    if array.shape != (3,):
+        raise ValueError(f"{name} must have shape (3,), got shape {array.shape} from {value!r}")
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    if nonzero and not np.any(array):
+        raise ValueError(f"{name} must not be the zero vector, got {value!r}")
+    if nonnegative and np.any(array < 0):
+        raise ValueError(f"{name} must be non-negative, got {value!r}")
+    return tuple(float(x) for x in array)
+
+
+def as_channels(value, name: str) -> tuple[float, float, float]:
+    """A non-negative coefficient given as a scalar or per RGB channel, as 3 floats."""
+    if isinstance(value, numbers.Real) and not isinstance(value, bool):
+        value = (value, value, value)
+    return as_vector3(value, name, nonnegative=True)
+
+
+def as_scalar(value, name: str, *, minimum: float | None = None, exclusive: bool = False) -> float:
+    """A finite real number, optionally bounded below."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number, got {value!r}")
+    value = float(value)
+    if not np.isfinite(value):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    if minimum is not None:
+        if exclusive and value <= minimum:
+            raise ValueError(f"{name} must be > {minimum}, got {value!r}")
+        if not exclusive and value < minimum:
+            raise ValueError(f"{name} must be >= {minimum}, got {value!r}")
+    return value
+
+
+def as_choice(value, name: str, choices: tuple[str, ...]) -> str:
+    if value not in choices:
+        raise ValueError(f"{name} must be one of {choices}, got {value!r}")
+    return value
+
+
+def as_points(value, name: str) -> np.ndarray:
+    """An array of shape (..., 3) of finite float64."""
+    array = np.asarray(value, dtype=np.float64)
+    if array.ndim == 0 or array.shape[-1] != 3:
+        raise ValueError(f"{name} must have shape (..., 3), got shape {array.shape}")
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"{name} must be finite; it has {int(np.sum(~np.isfinite(array)))} NaN or inf values")
+    return array

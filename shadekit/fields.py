@@ -1,0 +1,23 @@
+"""Names of the fields shadekit writes on pyvista data sets (one place, used everywhere)."""
+
+#: Per-face colour of the flat model, cell data, (n_cells, 3) float, linear RGB, unclamped.
+FLAT_RGB = "flat_rgb"
+#: Per-vertex colour of the Gouraud model, point data, (n_points, 3).
+GOURAUD_RGB = "gouraud_rgb"
+#: Per-fragment colour of the Phong model, cell data of a pv.ImageData, (H * W, 3).
+PHONG_RGB = "phong_rgb"
+#: The separate terms of the local model, same association and shape as the colour.
+AMBIENT = "ambient"
+DIFFUSE = "diffuse"
+SPECULAR = "specular"
+#: Shadow flags (1 = shadowed from at least one light).
+SHADOW_MASK = "shadow_mask"
+#: Vertex normals used by the shading (point data, unit or 0 where undefined).
+NORMALS = "Normals"
+#: Face normals by winding (cell data).
+FACE_NORMALS = "face_normals"
+#: Index of the input cell each triangle came from (cell data).
+SOURCE_CELL = "source_cell"
+
+#: Colour field of each shading model.
+MODEL_FIELDS = {"flat": FLAT_RGB, "gouraud": GOURAUD_RGB, "phong": PHONG_RGB}

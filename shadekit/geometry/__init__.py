@@ -1,0 +1,1 @@
+"""Mesh preparation, normals and the camera transform (pure array functions)."""

@@ -1,0 +1,274 @@
+"""Mesh preparation: triangulate, weld, drop degenerate faces, split creases, normals.
+
+Nothing is hidden: every change is counted in a :class:`PreparationReport`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, asdict
+
+import numpy as np
+import pyvista as pv
+from vtkmodules.util.numpy_support import vtk_to_numpy
+
+from shadekit.geometry.normals import face_geometry, normalize, vertex_normals
+
+__all__ = ["PreparedMesh", "PreparationReport", "prepare_mesh", "split_creases", "weld_points"]
+
+
+@dataclass(frozen=True)
+class PreparationReport:
+    """What preparation changed, for the user to read (never silently).
+
+    Attributes
+    ----------
+    input_points, input_cells : counts as given
+    polygons_triangulated : input cells with more than 3 vertices (or strips) split into triangles
+    points_welded : points merged into another coincident point
+    degenerate_faces_dropped : zero-area faces (also faces that collapsed by welding)
+    zero_normal_vertices : referenced vertices whose normal sum vanished (normal set to 0)
+    unreferenced_points : points no valid face uses (normal 0; they do not shade)
+    crease_vertices_added : copies made by feature-angle splitting
+    normals_source : "given" (the mesh's active point normals) or the rule used
+    """
+
+    input_points: int
+    input_cells: int
+    output_points: int
+    output_triangles: int
+    polygons_triangulated: int
+    points_welded: int
+    degenerate_faces_dropped: int
+    zero_normal_vertices: int
+    unreferenced_points: int
+    crease_vertices_added: int
+    normals_source: str
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+    def summary(self) -> str:
+        """One line for logs and figure captions."""
+        return (
+            f"{self.input_cells} cells -> {self.output_triangles} triangles; "
+            f"{self.polygons_triangulated} polygons triangulated, {self.points_welded} points welded, "
+            f"{self.degenerate_faces_dropped} degenerate faces dropped, "
+            f"{self.zero_normal_vertices} zero-normal vertices, {self.crease_vertices_added} crease copies; "
+            f"normals: {self.normals_source}"
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class PreparedMesh:
+    """A triangle mesh ready to shade. World frame, float64.
+
+    Attributes
+    ----------
+    points : (n, 3)
+    triangles : (m, 3) int64, counter-clockwise = front
+    face_normals : (m, 3) unit
+    face_areas : (m,)
+    vertex_normals : (n, 3) unit, or 0 where undefined (see the report)
+    source_cell : (m,) index of the input cell each triangle came from
+    report : PreparationReport
+    """
+
+    points: np.ndarray
+    triangles: np.ndarray
+    face_normals: np.ndarray
+    face_areas: np.ndarray
+    vertex_normals: np.ndarray
+    source_cell: np.ndarray
+    report: PreparationReport
+
+    @property
+    def face_centroids(self) -> np.ndarray:
+        """(m, 3) centroids, where the flat model takes L and V."""
+        return self.points[self.triangles].mean(axis=1)
+
+    def to_polydata(self) -> pv.PolyData:
+        """A new PolyData: the triangles, ``Normals`` (active point normals),
+        ``face_normals`` and ``source_cell`` as cell data."""
+        faces = np.hstack([np.full((len(self.triangles), 1), 3), self.triangles]).ravel()
+        mesh = pv.PolyData(self.points.copy(), faces=faces)
+        mesh.point_data["Normals"] = self.vertex_normals
+        mesh.point_data.active_normals_name = "Normals"
+        mesh.cell_data["face_normals"] = self.face_normals
+        mesh.cell_data["source_cell"] = self.source_cell
+        return mesh
+
+
+def _triangles_of(mesh: pv.DataSet) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None, int]:
+    """Points, triangles, source cells, given point normals and the number of polygons split."""
+    surface = mesh if isinstance(mesh, pv.PolyData) else mesh.extract_surface(algorithm=None)
+    if surface.n_lines or surface.n_verts:
+        raise ValueError(
+            f"mesh has {surface.n_lines} line and {surface.n_verts} vertex cells, which cannot be "
+            "triangulated; pass a surface mesh (polygons or triangle strips only)"
+        )
+    if surface.n_cells == 0:
+        raise ValueError("mesh has no polygons to shade")
+    given = surface.point_data.active_normals
+    sizes = np.diff(vtk_to_numpy(surface.GetPolys().GetOffsetsArray()))
+    work = pv.PolyData(surface.points.copy(), faces=surface.faces, strips=surface.strips)
+    work.cell_data["source_cell"] = np.arange(work.n_cells)
+    polygons_split = int(np.sum(sizes > 3)) + int(surface.n_strips)
+    if not work.is_all_triangles:
+        work = work.triangulate()
+    triangles = work.regular_faces.astype(np.int64) if work.n_cells else np.zeros((0, 3), np.int64)
+    source = np.asarray(work.cell_data["source_cell"], dtype=np.int64)
+    given = None if given is None else np.asarray(given, dtype=float)
+    return np.asarray(work.points, dtype=float), triangles, source, given, polygons_split
+
+
+def weld_points(points: np.ndarray, triangles: np.ndarray, given_normals: np.ndarray | None = None):
+    """Merge exactly coincident points (and, with given normals, only those whose normals agree).
+
+    Returns
+    -------
+    points : (k, 3), triangles : (m, 3) re-indexed, normals : (k, 3) or None, welded : int
+
+    Examples
+    --------
+    >>> p = np.array([[0., 0, 0], [1, 0, 0], [0, 1, 0], [1, 0, 0]])
+    >>> _, t, _, n = weld_points(p, np.array([[0, 1, 2], [3, 2, 0]]))
+    >>> t.tolist(), n
+    ([[0, 1, 2], [1, 2, 0]], 1)
+    """
+    key = points if given_normals is None else np.hstack([points, given_normals])
+    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    # Keep the first occurrence's order so welded meshes stay recognisable.
+    order = np.argsort(first)
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    new_index = rank[inverse.ravel()]
+    kept = first[order]
+    normals = None if given_normals is None else given_normals[kept]
+    return points[kept], new_index[triangles], normals, len(points) - len(kept)
+
+
+def split_creases(triangles: np.ndarray, face_normals: np.ndarray, feature_angle: float,
+                  n_points: int) -> tuple[np.ndarray, np.ndarray]:
+    """Give each smooth fan around a vertex its own copy of the vertex.
+
+    Two faces that share an edge belong to the same fan at both of the edge's ends
+    when the angle between their normals is at most ``feature_angle`` degrees.
+
+    Returns
+    -------
+    triangles : (m, 3) re-indexed into the new points
+    point_source : (k,) the input point each new point copies
+
+    Examples
+    --------
+    >>> tri = np.array([[0, 1, 2], [1, 0, 3]])
+    >>> n = np.array([[0., 0, 1], [0, 1, 0]])  # a 90-degree crease along edge 0-1
+    >>> t, src = split_creases(tri, n, 30.0, 4)
+    >>> t.tolist(), src.tolist()
+    ([[0, 1, 2], [5, 4, 3]], [0, 1, 2, 3, 0, 1])
+    """
+    m = len(triangles)
+    corner_vertex = triangles.ravel()
+    label = np.arange(3 * m)
+    # Each face's three directed edges (a, b) and the corners they start and end at.
+    starts = triangles.ravel()
+    ends = np.roll(triangles, -1, axis=1).ravel()
+    start_corner = np.arange(3 * m)
+    end_corner = (np.arange(3 * m) // 3) * 3 + (np.arange(3 * m) % 3 + 1) % 3
+    key_low, key_high = np.minimum(starts, ends), np.maximum(starts, ends)
+    order = np.lexsort((key_high, key_low))
+    same = (key_low[order][1:] == key_low[order][:-1]) & (key_high[order][1:] == key_high[order][:-1])
+    first, second = order[:-1][same], order[1:][same]
+    cosine = np.einsum("ki,ki->k", face_normals[first // 3], face_normals[second // 3])
+    smooth = cosine >= np.cos(np.radians(feature_angle)) - 1e-12
+    first, second = first[smooth], second[smooth]
+    # Corners of the same vertex on the two faces: match by vertex id.
+    a_start, a_end = start_corner[first], end_corner[first]
+    b_start, b_end = start_corner[second], end_corner[second]
+    aligned = corner_vertex[a_start] == corner_vertex[b_start]
+    left = np.concatenate([a_start, a_end])
+    right = np.concatenate([np.where(aligned, b_start, b_end), np.where(aligned, b_end, b_start)])
+    # Label propagation to the smallest corner index of each fan: fans are small.
+    while True:
+        low = np.minimum(label[left], label[right])
+        changed = (label[left] != low) | (label[right] != low)
+        if not changed.any():
+            break
+        np.minimum.at(label, left, low)
+        np.minimum.at(label, right, low)
+        label = label[label]
+    unique_labels, new_corner_vertex = np.unique(label, return_inverse=True)
+    point_source = corner_vertex[unique_labels]
+    # The first fan of each vertex keeps the vertex's id, so unsplit meshes are unchanged;
+    # the other fans get new ids after the input points.
+    by_vertex = np.lexsort((unique_labels, point_source))
+    sorted_source = point_source[by_vertex]
+    is_first = np.ones(len(by_vertex), bool)
+    is_first[1:] = sorted_source[1:] != sorted_source[:-1]
+    index_of_fan = np.empty(len(unique_labels), np.int64)
+    index_of_fan[by_vertex[is_first]] = sorted_source[is_first]
+    extra = by_vertex[~is_first]
+    index_of_fan[extra] = n_points + np.arange(len(extra))
+    sources = np.concatenate([np.arange(n_points), point_source[extra]])
+    return index_of_fan[new_corner_vertex.ravel()].reshape(m, 3), sources
+
+
+def prepare_mesh(mesh: pv.DataSet, *, normals: str = "mean", weld: bool = False,
+                 feature_angle: float | None = None) -> PreparedMesh:
+    """Triangulate, optionally weld and split creases, drop degenerate faces, compute normals.
+
+    Parameters
+    ----------
+    mesh : pyvista.DataSet
+        Surface to prepare (not modified). Active point normals, if present, are used
+        as given (renormalised; feature-angle splitting is then not applied).
+    normals : {"mean", "area", "angle"}
+        Vertex-normal rule when the mesh carries none.
+    weld : bool
+        Merge coincident points first.
+    feature_angle : float or None
+        Split vertices on edges sharper than this many degrees.
+
+    Returns
+    -------
+    PreparedMesh
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> prepared = prepare_mesh(pv.Cube(), normals="area")
+    >>> prepared.report.polygons_triangulated, len(prepared.triangles)
+    (6, 12)
+    """
+    points, triangles, source, given, polygons_split = _triangles_of(mesh)
+    input_points, input_cells = int(mesh.n_points), int(mesh.n_cells)
+    welded = 0
+    if weld:
+        points, triangles, given, welded = weld_points(points, triangles, given)
+    face_normals, face_areas, degenerate = face_geometry(points, triangles)
+    valid = ~degenerate
+    triangles, source = triangles[valid], source[valid]
+    face_normals, face_areas = face_normals[valid], face_areas[valid]
+    added = 0
+    if given is not None:
+        point_normals, zero = normalize(given)
+        source_rule = "given"
+    else:
+        if feature_angle is not None and len(triangles):
+            triangles, point_source = split_creases(triangles, face_normals, feature_angle, len(points))
+            added = len(point_source) - len(points)
+            points = points[point_source]
+        point_normals, zero = vertex_normals(points, triangles, face_normals, face_areas,
+                                             np.ones(len(triangles), bool), normals)
+        source_rule = normals if feature_angle is None else f"{normals}, creases over {feature_angle:g} deg split"
+    referenced = np.zeros(len(points), bool)
+    referenced[triangles.ravel()] = True
+    report = PreparationReport(
+        input_points=input_points, input_cells=input_cells, output_points=len(points),
+        output_triangles=len(triangles), polygons_triangulated=polygons_split, points_welded=int(welded),
+        degenerate_faces_dropped=int(degenerate.sum()), zero_normal_vertices=int(np.sum(zero & referenced)),
+        unreferenced_points=int(np.sum(~referenced)), crease_vertices_added=int(added), normals_source=source_rule,
+    )
+    if len(triangles) == 0:
+        raise ValueError(f"mesh has no non-degenerate faces ({report.degenerate_faces_dropped} degenerate)")
+    return PreparedMesh(points, triangles, face_normals, face_areas, point_normals, source, report)

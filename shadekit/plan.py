@@ -1,0 +1,168 @@
+"""The effect planner: which terms and passes a scene calls for, and why.
+
+Nothing the plan leaves out is computed. The plan is derived from the scene alone,
+so it can be printed before any work is done (``print(shadekit.plan(scene))``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from shadekit.scene import DirectionalLight, PointLight, Scene
+
+__all__ = ["Decision", "SurfacePlan", "Plan", "plan", "TERMS"]
+
+#: The local model's terms, in the order they are reported.
+TERMS = ("ambient", "diffuse", "specular", "attenuation", "constant_halfway")
+
+
+@dataclass(frozen=True)
+class Decision:
+    """Whether one term or pass runs, and the reason in words."""
+
+    runs: bool
+    reason: str
+
+
+@dataclass(frozen=True)
+class SurfacePlan:
+    """The decisions for one surface."""
+
+    name: str
+    decisions: dict[str, Decision]
+
+    @property
+    def terms(self) -> frozenset[str]:
+        """Names of the terms that run (what :func:`shadekit.lighting.illuminate` takes)."""
+        return frozenset(name for name, decision in self.decisions.items() if decision.runs)
+
+
+@dataclass(frozen=True)
+class Plan:
+    """Per-surface decisions plus the scene-level summary.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> from shadekit.scene import Camera, Material, Scene, Surface
+    >>> scene = Scene([Surface(pv.Sphere(), Material(ks=0))], [], Camera((0, 0, 3)))
+    >>> plan(scene).runs("specular")
+    False
+    """
+
+    surfaces: tuple[SurfacePlan, ...]
+    notes: tuple[str, ...] = field(default=())
+
+    def runs(self, term: str) -> bool:
+        """True if ``term`` runs on any surface."""
+        if term not in TERMS:
+            raise ValueError(f"term must be one of {TERMS}, got {term!r}")
+        return any(surface.decisions[term].runs for surface in self.surfaces)
+
+    def as_dict(self) -> dict:
+        """JSON-ready form: ``{surface: {term: {"runs": bool, "reason": str}}}``."""
+        return {
+            "surfaces": {
+                s.name: {t: {"runs": d.runs, "reason": d.reason} for t, d in s.decisions.items()}
+                for s in self.surfaces
+            },
+            "notes": list(self.notes),
+        }
+
+    def __str__(self) -> str:
+        lines = []
+        for surface in self.surfaces:
+            lines.append(f"surface {surface.name!r}:")
+            for term, decision in surface.decisions.items():
+                lines.append(f"  {term:<17} {'runs' if decision.runs else 'skipped':<8} {decision.reason}")
+        lines += [f"note: {note}" for note in self.notes]
+        return "\n".join(lines)
+
+
+def _surface_plan(name, material, scene: Scene) -> SurfacePlan:
+    lights = scene.lights
+    ka, kd, ks = (np.asarray(x) for x in (material.ka_rgb, material.kd_rgb, material.ks_rgb))
+    lit = [light for light in lights if any(light.radiance)]
+    decisions = {}
+    if not ka.any():
+        decisions["ambient"] = Decision(False, "ka * color is 0 in every channel")
+    elif not any(scene.ambient):
+        decisions["ambient"] = Decision(False, "the scene's ambient light Ia is 0")
+    else:
+        decisions["ambient"] = Decision(True, "ka * color and Ia are non-zero")
+    if not lit:
+        reason = "the scene has no lights" if not lights else "every light has zero intensity"
+        decisions["diffuse"] = Decision(False, reason)
+        decisions["specular"] = Decision(False, reason)
+    else:
+        decisions["diffuse"] = (Decision(True, f"{len(lit)} light(s) and kd * color > 0")
+                                if kd.any() else Decision(False, "kd * color is 0 in every channel"))
+        decisions["specular"] = (Decision(True, f"ks > 0, {material.specular} highlight with n = {material.shininess:g}")
+                                 if ks.any() else Decision(False, "ks * specular_color is 0 in every channel"))
+    direct = decisions["diffuse"].runs or decisions["specular"].runs
+    attenuating = [l for l in lit if isinstance(l, PointLight) and l.attenuates]
+    if not direct:
+        decisions["attenuation"] = Decision(False, "no diffuse or specular term runs")
+    elif attenuating:
+        decisions["attenuation"] = Decision(True, f"{len(attenuating)} point light(s) with attenuation other than (1, 0, 0)")
+    else:
+        decisions["attenuation"] = Decision(
+            False, "no point light, or every point light has attenuation (1, 0, 0): fat = 1")
+    constant_h = (decisions["specular"].runs and material.specular == "blinn" and scene.camera.parallel
+                  and all(isinstance(l, DirectionalLight) for l in lit))
+    if constant_h:
+        decisions["constant_halfway"] = Decision(True, "Blinn with lights and viewer at infinity: H computed once per light")
+    elif not decisions["specular"].runs:
+        decisions["constant_halfway"] = Decision(False, "no specular term")
+    elif material.specular != "blinn":
+        decisions["constant_halfway"] = Decision(False, "Phong's R depends on N; only Blinn's H can be constant")
+    else:
+        decisions["constant_halfway"] = Decision(
+            False, "H varies: a point light or a perspective viewer (V per point)")
+    return SurfacePlan(name, decisions)
+
+
+def plan(scene: Scene) -> Plan:
+    """Decide which terms of the local model run for each surface of ``scene``.
+
+    Parameters
+    ----------
+    scene : Scene
+
+    Returns
+    -------
+    Plan
+        Printable; ``plan.runs(term)``; ``plan.surfaces[i].terms`` is what the
+        illumination functions compute.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> from shadekit.scene import Camera, DirectionalLight, Material, Scene, Surface
+    >>> scene = Scene([Surface(pv.Sphere(), Material(ks=0.5))], [DirectionalLight((0, 0, 1))],
+    ...               Camera((0, 0, 3)))
+    >>> sorted(plan(scene).surfaces[0].terms)
+    ['ambient', 'diffuse', 'specular']
+    """
+    if not isinstance(scene, Scene):
+        raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
+    names = _surface_names(scene)
+    surfaces = tuple(_surface_plan(name, s.material, scene) for name, s in zip(names, scene.surfaces))
+    notes = []
+    if scene.camera.parallel:
+        notes.append("parallel camera: V is constant (viewer at infinity); VTK still uses eye - P")
+    return Plan(surfaces, tuple(notes))
+
+
+def _surface_names(scene: Scene) -> list[str]:
+    """Unique names, suffixing repeats with their index."""
+    names, seen = [], {}
+    for i, surface in enumerate(scene.surfaces):
+        name = surface.name
+        if name in seen:
+            name = f"{name}_{i}"
+        seen[name] = True
+        names.append(name)
+    return names

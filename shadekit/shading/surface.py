@@ -1,0 +1,93 @@
+"""Flat and Gouraud shading as fields on mesh copies (per face and per vertex)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pyvista as pv
+
+from shadekit import fields
+from shadekit._validate import as_choice
+from shadekit.lighting import Illumination, illuminate, view_vectors
+from shadekit.plan import Plan, plan as make_plan
+from shadekit.scene import Scene, Surface
+
+__all__ = ["shade", "shade_surface", "sample_points"]
+
+
+def sample_points(surface: Surface, model: str) -> tuple[np.ndarray, np.ndarray]:
+    """Where the model evaluates light, and the normals there.
+
+    Returns
+    -------
+    points, normals : numpy.ndarray, shape (k, 3), world frame
+        Face centroids and face normals for ``"flat"`` (the course's rule), vertices
+        and vertex normals for ``"gouraud"``.
+    """
+    prepared = surface.prepared
+    if model == "flat":
+        return prepared.face_centroids, prepared.face_normals
+    return prepared.points, prepared.vertex_normals
+
+
+def shade_surface(scene: Scene, index: int, model: str, *, terms=None) -> tuple[pv.PolyData, Illumination]:
+    """Shade one surface of ``scene``; returns the field-carrying copy and the raw terms."""
+    surface = scene.surfaces[index]
+    points, normals = sample_points(surface, model)
+    V = view_vectors(points, scene.camera)
+    result = illuminate(points, normals, V, scene.lights, surface.material, scene.ambient, terms=terms)
+    mesh = surface.prepared.to_polydata()
+    data = mesh.cell_data if model == "flat" else mesh.point_data
+    data[fields.MODEL_FIELDS[model]] = result.rgb
+    data[fields.AMBIENT] = result.ambient
+    data[fields.DIFFUSE] = result.diffuse
+    data[fields.SPECULAR] = result.specular
+    data.active_scalars_name = fields.MODEL_FIELDS[model]
+    mesh.field_data["shadekit_preparation"] = [json.dumps(surface.prepared.report.as_dict())]
+    return mesh, result
+
+
+def shade(scene: Scene, model: str = "gouraud", *, plan: Plan | None = None) -> pv.PolyData | pv.MultiBlock:
+    """Shade every surface of ``scene`` per face or per vertex, as fields on mesh copies.
+
+    Parameters
+    ----------
+    scene : Scene
+    model : {"flat", "gouraud"}
+        ``"flat"``: one colour per face from the face normal, with L and V at the
+        face centroid, in ``cell_data["flat_rgb"]``. ``"gouraud"``: one colour per
+        vertex from the vertex normal, in ``point_data["gouraud_rgb"]``.
+    plan : Plan, optional, keyword-only
+        Defaults to ``shadekit.plan(scene)``; terms it skips are zero.
+
+    Returns
+    -------
+    pyvista.PolyData or pyvista.MultiBlock
+        For one surface, a copy of its prepared mesh (triangulated, possibly welded
+        or split, degenerate faces dropped: see ``field_data["shadekit_preparation"]``)
+        carrying the colour and the ``ambient``, ``diffuse``, ``specular`` terms,
+        linear RGB, float64, unclamped (values above 1 are kept; display clamps).
+        For several surfaces, a MultiBlock keyed by surface name.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> from shadekit.scene import Camera, DirectionalLight, Material, Scene, Surface
+    >>> scene = Scene([Surface(pv.Sphere(), Material(ka=0.1, kd=0.8))],
+    ...               [DirectionalLight((0, 0, 1))], Camera((0, 0, 3)))
+    >>> mesh = shade(scene, "flat")
+    >>> mesh.cell_data["flat_rgb"].shape == (mesh.n_cells, 3)
+    True
+    """
+    if not isinstance(scene, Scene):
+        raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
+    as_choice(model, "model", ("flat", "gouraud"))
+    plan = make_plan(scene) if plan is None else plan
+    meshes = [shade_surface(scene, i, model, terms=plan.surfaces[i].terms)[0] for i in range(len(scene.surfaces))]
+    if len(meshes) == 1:
+        return meshes[0]
+    block = pv.MultiBlock()
+    for surface_plan, mesh in zip(plan.surfaces, meshes):
+        block[surface_plan.name] = mesh
+    return block

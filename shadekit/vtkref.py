@@ -1,0 +1,226 @@
+"""The same scene drawn by VTK's built-in shading (the reference panels).
+
+VTK facts this module relies on are measured in ARCHITECTURE.md ("What VTK really
+computes"): only scene lights, no light kit; ambient = ka * ambient colour (never
+times a light); light colour = diffuse colour * intensity; unclamped attenuation;
+Phong R·V specular capped at power 128; per-fragment lighting for both "gouraud"
+and "phong"; anti-aliasing off so silhouette pixels are not blended.
+"""
+
+from __future__ import annotations
+
+import os
+import warnings
+
+import numpy as np
+
+os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+
+import pyvista as pv  # noqa: E402
+import vtk  # noqa: E402
+
+from shadekit import fields  # noqa: E402
+from shadekit._validate import as_choice  # noqa: E402
+from shadekit.scene import PointLight, Scene  # noqa: E402
+
+__all__ = ["VTKFidelityWarning", "vtk_render", "render_fields", "scene_plotter", "MAX_VTK_SHININESS"]
+
+#: VTK's shader caps the specular power here.
+MAX_VTK_SHININESS = 128.0
+
+
+class VTKFidelityWarning(UserWarning):
+    """VTK cannot express part of the scene; the message says what it drew instead."""
+
+
+def _scaled(rgb) -> tuple[float, tuple[float, float, float]]:
+    """Split per-channel coefficients into VTK's (scalar coefficient, colour)."""
+    rgb = np.asarray(rgb, dtype=float)
+    top = float(rgb.max())
+    return (0.0, (1.0, 1.0, 1.0)) if top == 0 else (top, tuple(rgb / top))
+
+
+def scene_plotter(scene: Scene) -> pv.Plotter:
+    """An off-screen plotter with the scene's camera, background, size, no lights, no anti-aliasing."""
+    width, height = scene.size
+    plotter = pv.Plotter(off_screen=True, window_size=[width, height], lighting="none")
+    plotter.render_window.SetMultiSamples(0)
+    plotter.disable_anti_aliasing()
+    plotter.set_background(scene.background)
+    plotter.renderer.SetBackground(*scene.background)
+    camera = plotter.camera
+    camera.SetPosition(*scene.camera.position)
+    camera.SetFocalPoint(*scene.camera.focal_point)
+    camera.SetViewUp(*scene.camera.view_up)
+    camera.SetViewAngle(scene.camera.view_angle)
+    if scene.camera.parallel:
+        camera.ParallelProjectionOn()
+        camera.SetParallelScale(scene.camera.parallel_scale)
+    camera.SetClippingRange(*scene.clipping_range())
+    plotter.camera_set = True
+    return plotter
+
+
+def _screenshot(plotter: pv.Plotter, scene: Scene) -> np.ndarray:
+    """(H, W, 3) uint8, row 0 at the top; the clipping range is re-applied so nothing resets it."""
+    plotter.renderer.ResetCameraClippingRange = lambda *args: None  # pyvista may call it
+    plotter.camera.SetClippingRange(*scene.clipping_range())
+    plotter.render()
+    image = plotter.screenshot(return_img=True)
+    plotter.close()
+    return np.ascontiguousarray(image[..., :3])
+
+
+def _vtk_light(light) -> vtk.vtkLight:
+    vtk_light = vtk.vtkLight()
+    vtk_light.SetLightTypeToSceneLight()
+    vtk_light.SetDiffuseColor(*light.color)
+    vtk_light.SetSpecularColor(*light.color)
+    vtk_light.SetAmbientColor(0.0, 0.0, 0.0)
+    vtk_light.SetIntensity(light.intensity)
+    if isinstance(light, PointLight):
+        vtk_light.SetPositional(True)
+        vtk_light.SetPosition(*light.position)
+        vtk_light.SetFocalPoint(0.0, 0.0, 0.0)
+        vtk_light.SetConeAngle(180.0)  # >= 90 turns VTK's spot cone off
+        vtk_light.SetAttenuationValues(*light.attenuation)
+    else:
+        vtk_light.SetPositional(False)
+        vtk_light.SetPosition(*light.to_light)
+        vtk_light.SetFocalPoint(0.0, 0.0, 0.0)
+    return vtk_light
+
+
+def _fidelity_warnings(scene: Scene) -> None:
+    for surface in scene.surfaces:
+        material = surface.material
+        if any(material.ks):
+            if material.specular == "blinn":
+                warnings.warn(f"surface {surface.name!r}: VTK has no Blinn highlight; it draws Phong's (R·V)^n",
+                              VTKFidelityWarning, stacklevel=3)
+            if material.shininess > MAX_VTK_SHININESS:
+                warnings.warn(f"surface {surface.name!r}: shininess {material.shininess:g} > 128; VTK draws 128",
+                              VTKFidelityWarning, stacklevel=3)
+    for light in scene.lights:
+        if isinstance(light, PointLight) and light.clamp and light.attenuates:
+            c1, c2, c3 = light.attenuation
+            d = np.concatenate([np.linalg.norm(s.prepared.points - light.position, axis=1) for s in scene.surfaces])
+            if np.min(c1 + c2 * d + c3 * d * d) < 1:
+                warnings.warn(f"point light at {light.position}: the clamp min(fat, 1) matters in this scene; "
+                              "VTK draws the unclamped 1 / (c1 + c2 d + c3 d^2)", VTKFidelityWarning, stacklevel=3)
+
+
+def vtk_render(scene: Scene, interpolation: str = "phong") -> np.ndarray:
+    """Draw ``scene`` with VTK's built-in flat, "Gouraud" or Phong shading.
+
+    Parameters
+    ----------
+    scene : Scene
+    interpolation : {"flat", "gouraud", "phong"}
+        VTK's property interpolation. In VTK's OpenGL2 backend "gouraud" and "phong"
+        give identical pixels: both interpolate normals and light per fragment.
+
+    Returns
+    -------
+    numpy.ndarray, shape (H, W, 3), uint8
+        Row 0 at the top, linear values rounded and saturated by OpenGL.
+
+    Warns
+    -----
+    VTKFidelityWarning
+        Where VTK cannot express the scene (Blinn, shininess above 128, a clamped
+        attenuation that matters); the message says what VTK drew instead.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> from shadekit.scene import Camera, DirectionalLight, Material, Scene, Surface
+    >>> scene = Scene([Surface(pv.Sphere(), Material())], [DirectionalLight((0, 0, 1))],
+    ...               Camera((0, 0, 3)), size=(32, 24))
+    >>> vtk_render(scene, "flat").shape
+    (24, 32, 3)
+    """
+    if not isinstance(scene, Scene):
+        raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
+    as_choice(interpolation, "interpolation", ("flat", "gouraud", "phong"))
+    _fidelity_warnings(scene)
+    plotter = scene_plotter(scene)
+    for surface in scene.surfaces:
+        mesh = surface.prepared.to_polydata()
+        if interpolation == "flat":
+            mesh.point_data.remove(fields.NORMALS)
+            mesh.cell_data.active_normals_name = fields.FACE_NORMALS
+        mapper = vtk.vtkPolyDataMapper()
+        mapper.SetInputData(mesh)
+        mapper.ScalarVisibilityOff()
+        actor = vtk.vtkActor()
+        actor.SetMapper(mapper)
+        prop = actor.GetProperty()
+        {"flat": prop.SetInterpolationToFlat, "gouraud": prop.SetInterpolationToGouraud,
+         "phong": prop.SetInterpolationToPhong}[interpolation]()
+        material = surface.material
+        ambient, ambient_color = _scaled(np.multiply(scene.ambient, material.ka_rgb))
+        diffuse, diffuse_color = _scaled(material.kd_rgb)
+        specular, specular_color = _scaled(material.ks_rgb)
+        prop.SetAmbient(ambient)
+        prop.SetAmbientColor(*ambient_color)
+        prop.SetDiffuse(diffuse)
+        prop.SetDiffuseColor(*diffuse_color)
+        prop.SetSpecular(specular)
+        prop.SetSpecularColor(*specular_color)
+        prop.SetSpecularPower(min(material.shininess, MAX_VTK_SHININESS))
+        plotter.renderer.AddActor(actor)
+    for light in scene.lights:
+        plotter.renderer.AddLight(_vtk_light(light))
+    return _screenshot(plotter, scene)
+
+
+def to_display_uint8(rgb) -> np.ndarray:
+    """Linear float colours to uint8: round to nearest, saturate (as OpenGL writes them)."""
+    return np.clip(np.rint(np.asarray(rgb, dtype=float) * 255.0), 0, 255).astype(np.uint8)
+
+
+def render_fields(scene: Scene, meshes, field: str) -> np.ndarray:
+    """Draw shadekit's own colours with VTK's lighting off, so the pixels are shadekit's numbers.
+
+    Parameters
+    ----------
+    scene : Scene
+        Gives the camera, size and background.
+    meshes : pyvista.PolyData or MultiBlock
+        From :func:`shadekit.shade`, carrying ``field``.
+    field : str
+        ``"flat_rgb"`` (cell colours, drawn flat) or ``"gouraud_rgb"`` (vertex colours,
+        interpolated by the rasteriser: the course's Gouraud).
+
+    Returns
+    -------
+    numpy.ndarray, shape (H, W, 3), uint8
+    """
+    plotter = scene_plotter(scene)
+    blocks = [meshes] if isinstance(meshes, pv.PolyData) else [meshes[k] for k in meshes.keys()]
+    for mesh in blocks:
+        if field in mesh.cell_data:
+            colours, mode = mesh.cell_data[field], "cell"
+        elif field in mesh.point_data:
+            colours, mode = mesh.point_data[field], "point"
+        else:
+            raise ValueError(f"field {field!r} is not on the mesh; it has {mesh.array_names}")
+        shown = pv.PolyData(mesh.points, faces=mesh.faces)
+        data = shown.cell_data if mode == "cell" else shown.point_data
+        data["display_rgb"] = to_display_uint8(colours)
+        mapper = vtk.vtkPolyDataMapper()
+        mapper.SetInputData(shown)
+        mapper.ScalarVisibilityOn()
+        mapper.SetColorModeToDirectScalars()
+        if mode == "cell":
+            mapper.SetScalarModeToUseCellFieldData()
+        else:
+            mapper.SetScalarModeToUsePointFieldData()
+        mapper.SelectColorArray("display_rgb")
+        actor = vtk.vtkActor()
+        actor.SetMapper(mapper)
+        actor.GetProperty().LightingOff()
+        actor.GetProperty().SetInterpolationToGouraud()
+        plotter.renderer.AddActor(actor)
+    return _screenshot(plotter, scene)
