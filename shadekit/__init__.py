@@ -1,0 +1,26 @@
+"""shadekit: the classic illumination and shading algorithms, computed and measured
+on real meshes, beside VTK's own rendering."""
+
+import os as _os
+
+# VTK would first try an X server (and print "bad X server connection"); off-screen EGL works here.
+if not _os.environ.get("DISPLAY"):
+    _os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+
+from shadekit import fields  # noqa: E402
+from shadekit.geometry.prepare import PreparationReport, PreparedMesh, prepare_mesh  # noqa: E402
+from shadekit.lighting import Illumination, illuminate  # noqa: E402
+from shadekit.plan import Plan, plan  # noqa: E402
+from shadekit.scene import Camera, DirectionalLight, Material, PointLight, Scene, Surface  # noqa: E402
+from shadekit.scenes import default_scene, mesh_scene  # noqa: E402
+from shadekit.shading import shade  # noqa: E402
+from shadekit.vtkref import VTKFidelityWarning, vtk_render  # noqa: E402
+from shadekit.compare import compare  # noqa: E402
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Camera", "DirectionalLight", "Illumination", "Material", "Plan", "PointLight", "PreparationReport",
+    "PreparedMesh", "Scene", "Surface", "VTKFidelityWarning", "compare", "default_scene", "fields",
+    "illuminate", "mesh_scene", "plan", "prepare_mesh", "shade", "vtk_render",
+]

@@ -14,7 +14,7 @@ import warnings
 
 import numpy as np
 
-os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+
 
 import pyvista as pv  # noqa: E402
 import vtk  # noqa: E402
@@ -23,7 +23,7 @@ from shadekit import fields  # noqa: E402
 from shadekit._validate import as_choice  # noqa: E402
 from shadekit.scene import PointLight, Scene  # noqa: E402
 
-__all__ = ["VTKFidelityWarning", "vtk_render", "render_fields", "scene_plotter", "MAX_VTK_SHININESS"]
+__all__ = ["VTKFidelityWarning", "vtk_render", "vtk_coverage", "render_fields", "scene_plotter", "to_display_uint8", "MAX_VTK_SHININESS"]
 
 #: VTK's shader caps the specular power here.
 MAX_VTK_SHININESS = 128.0
@@ -224,3 +224,19 @@ def render_fields(scene: Scene, meshes, field: str) -> np.ndarray:
         actor.GetProperty().SetInterpolationToGouraud()
         plotter.renderer.AddActor(actor)
     return _screenshot(plotter, scene)
+
+
+def vtk_coverage(scene: Scene) -> np.ndarray:
+    """(H, W) bool: pixels VTK covers with any surface (an unlit white render)."""
+    plotter = scene_plotter(scene)
+    plotter.renderer.SetBackground(0.0, 0.0, 0.0)
+    for surface in scene.surfaces:
+        mapper = vtk.vtkPolyDataMapper()
+        mapper.SetInputData(surface.prepared.to_polydata())
+        mapper.ScalarVisibilityOff()
+        actor = vtk.vtkActor()
+        actor.SetMapper(mapper)
+        actor.GetProperty().LightingOff()
+        actor.GetProperty().SetColor(1.0, 1.0, 1.0)
+        plotter.renderer.AddActor(actor)
+    return _screenshot(plotter, scene).max(axis=-1) > 127

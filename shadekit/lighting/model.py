@@ -75,7 +75,7 @@ def attenuation(distance, coefficients, *, clamp: bool = True) -> np.ndarray:
     return np.minimum(fat, 1.0) if clamp else fat
 
 
-def light_vectors(points, light) -> tuple[np.ndarray, np.ndarray]:
+def light_vectors(points, light, *, attenuate: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """Unit vectors toward a light and its attenuation at each point.
 
     Parameters
@@ -83,6 +83,9 @@ def light_vectors(points, light) -> tuple[np.ndarray, np.ndarray]:
     points : array_like, shape (..., 3)
         World positions.
     light : DirectionalLight or PointLight
+    attenuate : bool, keyword-only
+        If False, distances and ``fat`` are not computed: fat is 1 (0 only where L
+        is undefined). Exact when the light's attenuation is (1, 0, 0).
 
     Returns
     -------
@@ -101,6 +104,8 @@ def light_vectors(points, light) -> tuple[np.ndarray, np.ndarray]:
         return np.asarray(light.to_light, dtype=float), np.asarray(1.0)
     offset = np.asarray(light.position, dtype=float) - np.asarray(points, dtype=float)
     L, at_light = normalize(offset)
+    if not attenuate:
+        return L, np.where(at_light, 0.0, 1.0)
     distance = np.linalg.norm(offset, axis=-1)
     fat = attenuation(distance, light.attenuation, clamp=light.clamp)
     return L, np.where(at_light, 0.0, fat)
@@ -224,9 +229,10 @@ def illuminate(points, normals, V, lights, material, ambient, *, terms=None) -> 
         Ia.
     terms : set of str or None, keyword-only
         Terms to compute among ``{"ambient", "diffuse", "specular", "attenuation"}``
-        (from :func:`shadekit.plan`); ``None`` computes all. A term left out is zero;
-        without ``"attenuation"`` fat is taken as 1 (correct when every light's
-        attenuation is (1, 0, 0)).
+        (from :func:`shadekit.plan`, which leaves out what the scene does not call
+        for); ``None`` computes all. A term left out is zero; without
+        ``"attenuation"`` fat is taken as 1 (exact when every point light's
+        attenuation is (1, 0, 0)). What is asked for is computed, even if zero.
 
     Returns
     -------
@@ -248,14 +254,11 @@ def illuminate(points, normals, V, lights, material, ambient, *, terms=None) -> 
     ambient_term = zeros + np.multiply(ambient, material.ka_rgb) if "ambient" in terms else zeros
     diffuse_term, specular_term = zeros.copy(), zeros.copy()
     kd, ks = np.asarray(material.kd_rgb), np.asarray(material.ks_rgb)
-    want_diffuse = "diffuse" in terms and kd.any()
-    want_specular = "specular" in terms and ks.any()
+    want_diffuse, want_specular = "diffuse" in terms, "specular" in terms
     for light in lights:
         if not (want_diffuse or want_specular):
             break
-        L, fat = light_vectors(points, light)
-        if "attenuation" not in terms:
-            fat = np.where(fat > 0, 1.0, 0.0)  # only the undefined-L guard survives
+        L, fat = light_vectors(points, light, attenuate="attenuation" in terms)
         Il = np.asarray(light.radiance)
         if want_diffuse:
             diffuse_term += (fat * lambert(normals, L))[..., None] * (Il * kd)

@@ -1,0 +1,71 @@
+"""The ``shadekit`` command.
+
+``shadekit compare [MESH] --out FILE.png [--json FILE.json] [--size W H]`` draws VTK's
+flat / "Gouraud" / Phong beside shadekit's flat / Gouraud and writes the measured
+differences, the scene and the plan as JSON (next to the PNG unless ``--json`` says
+where).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+__all__ = ["main"]
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="shadekit", description=__doc__.splitlines()[0])
+    commands = parser.add_subparsers(dest="command", required=True)
+    compare = commands.add_parser("compare", help="VTK's shading beside shadekit's, with measured differences")
+    compare.add_argument("mesh", nargs="?", help="a mesh file pyvista can read; the built-in scene if omitted")
+    compare.add_argument("--out", default="compare.png", help="figure path (PNG)")
+    compare.add_argument("--json", dest="json_path", help="JSON path (default: the figure's path with .json)")
+    compare.add_argument("--size", nargs=2, type=int, metavar=("W", "H"), help="panel size in pixels")
+    compare.add_argument("--weld", action="store_true", help="merge coincident points (texture seams)")
+    compare.add_argument("--feature-angle", type=float, help="split vertices on creases sharper than this (degrees)")
+    return parser
+
+
+def _compare(args) -> int:
+    import pyvista as pv
+
+    from shadekit.compare import compare
+    from shadekit.scenes import default_scene, mesh_scene
+
+    size = tuple(args.size) if args.size else None
+    if args.mesh:
+        path = Path(args.mesh)
+        if not path.is_file():
+            raise SystemExit(f"shadekit compare: mesh file {str(path)!r} does not exist")
+        mesh = pv.read(path)
+        scene = mesh_scene(mesh, size=size or (400, 400), weld=args.weld, feature_angle=args.feature_angle)
+    else:
+        scene = default_scene(size or (400, 300))
+    result = compare(scene)
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    plotter = result.figure()
+    plotter.screenshot(str(out))
+    plotter.close()
+    json_path = Path(args.json_path) if args.json_path else out.with_suffix(".json")
+    json_path.parent.mkdir(parents=True, exist_ok=True)
+    json_path.write_text(json.dumps(result.as_dict(), indent=2))
+    for name, stats in result.differences.items():
+        print(f"{name}: max {stats['max']}, mean {stats['mean']}, within 1 level {stats['within_1']}")
+    print(f"wrote {out} and {json_path}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``shadekit`` command."""
+    args = _parser().parse_args(argv)
+    if args.command == "compare":
+        return _compare(args)
+    return 2  # pragma: no cover - argparse rejects unknown commands
+
+
+if __name__ == "__main__":
+    sys.exit(main())

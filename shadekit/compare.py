@@ -1,0 +1,154 @@
+"""Side by side: VTK's flat / "Gouraud" / Phong beside shadekit's own shading.
+
+The shadekit panels are shadekit's numbers drawn with VTK's lighting off: flat cell
+colours as they are, Gouraud vertex colours interpolated by the rasteriser (true
+Gouraud, which VTK's "Gouraud" setting is not: it lights per fragment).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from shadekit import fields
+from shadekit.plan import plan as make_plan
+from shadekit.plots.images import difference_heatmap, image_panels
+from shadekit.scene import DirectionalLight, PointLight, Scene
+from shadekit.shading import shade
+from shadekit.vtkref import render_fields, vtk_coverage, vtk_render
+
+__all__ = ["Comparison", "compare", "difference_stats", "interior_mask", "scene_description"]
+
+VTK_GOURAUD_NOTE = ("VTK's 'Gouraud' lights each fragment (= its Phong).\n"
+                    "True Gouraud interpolates vertex colours:\n"
+                    "highlights inside a facet are lost.")
+
+
+def interior_mask(coverage: np.ndarray) -> np.ndarray:
+    """Covered pixels whose 4 neighbours are covered too (silhouette pixels removed).
+
+    Examples
+    --------
+    >>> c = np.zeros((5, 5), bool); c[1:4, 1:4] = True
+    >>> interior_mask(c).sum()
+    1
+    """
+    c = np.asarray(coverage, bool)
+    inner = c.copy()
+    inner[1:, :] &= c[:-1, :]
+    inner[:-1, :] &= c[1:, :]
+    inner[:, 1:] &= c[:, :-1]
+    inner[:, :-1] &= c[:, 1:]
+    inner[0, :] = inner[-1, :] = False
+    inner[:, 0] = inner[:, -1] = False
+    return inner
+
+
+def difference_stats(ours: np.ndarray, reference: np.ndarray, mask: np.ndarray) -> dict:
+    """Grey-level differences (max over channels) over ``mask``: max, mean, share within 1.
+
+    Examples
+    --------
+    >>> a = np.zeros((2, 2, 3), np.uint8); b = a.copy(); b[0, 0] = 3
+    >>> difference_stats(a, b, np.ones((2, 2), bool))
+    {'pixels': 4, 'max': 3, 'mean': 0.75, 'within_1': 0.75}
+    """
+    difference = np.abs(ours.astype(int) - reference.astype(int)).max(axis=-1)[mask]
+    if difference.size == 0:
+        return {"pixels": 0, "max": None, "mean": None, "within_1": None}
+    return {"pixels": int(difference.size), "max": int(difference.max()), "mean": round(float(difference.mean()), 4),
+            "within_1": round(float(np.mean(difference <= 1)), 6)}
+
+
+def scene_description(scene: Scene) -> dict:
+    """A JSON-ready description of the scene (materials, lights, camera, size)."""
+    def light(l):
+        if isinstance(l, DirectionalLight):
+            return {"type": "directional", "to_light": l.to_light, "color": l.color, "intensity": l.intensity}
+        return {"type": "point", "position": l.position, "color": l.color, "intensity": l.intensity,
+                "attenuation": l.attenuation, "clamp": l.clamp}
+    return {
+        "size": scene.size, "ambient": scene.ambient, "background": scene.background,
+        "camera": {"position": scene.camera.position, "focal_point": scene.camera.focal_point,
+                   "view_up": scene.camera.view_up, "view_angle": scene.camera.view_angle,
+                   "parallel_scale": scene.camera.parallel_scale, "clipping_range": scene.clipping_range()},
+        "lights": [light(l) for l in scene.lights],
+        "surfaces": [{"name": s.name, "triangles": int(len(s.prepared.triangles)),
+                      "material": {k: getattr(s.material, k) for k in
+                                   ("color", "ka", "kd", "ks", "shininess", "specular_color", "specular")},
+                      "preparation": s.prepared.report.as_dict()} for s in scene.surfaces],
+    }
+
+
+@dataclass
+class Comparison:
+    """Panel images (H, W, 3) uint8, their differences, and the plan."""
+
+    scene: Scene
+    images: dict[str, np.ndarray]
+    coverage: np.ndarray
+    differences: dict[str, dict]
+    plan: dict
+    notes: list[str] = field(default_factory=list)
+
+    def figure(self, *, off_screen: bool = True):
+        """A pyvista plotter with the panels side by side (2 rows x 3), titled."""
+        interior = interior_mask(self.coverage)
+        flat_d = self.differences["shadekit flat vs VTK flat"]
+        gouraud_d = self.differences["shadekit Gouraud vs VTK Gouraud"]
+        panels = [
+            ("VTK flat", self.images["vtk_flat"]),
+            ("VTK 'Gouraud' (per fragment!)", self.images["vtk_gouraud"]),
+            ("VTK Phong", self.images["vtk_phong"]),
+            (f"shadekit flat\nvs VTK: max {flat_d['max']}, mean {flat_d['mean']:.2f}", self.images["shadekit_flat"]),
+            (f"shadekit Gouraud (true)\nvs VTK: max {gouraud_d['max']}, mean {gouraud_d['mean']:.2f}",
+             self.images["shadekit_gouraud"]),
+            ("difference: shadekit Gouraud\nminus VTK 'Gouraud' (yellow = 16+)",
+             difference_heatmap(self.images["shadekit_gouraud"], self.images["vtk_gouraud"], mask=interior)),
+        ]
+        return image_panels(panels, columns=3, footer=VTK_GOURAUD_NOTE, footer_panel=1, off_screen=off_screen)
+
+    def as_dict(self) -> dict:
+        return {"scene": scene_description(self.scene), "plan": self.plan, "differences": self.differences,
+                "notes": self.notes}
+
+
+def compare(scene: Scene) -> Comparison:
+    """Render every panel of the comparison and measure each shadekit panel against VTK.
+
+    Differences are over interior pixels (covered, not on a silhouette), in grey
+    levels of 255, the maximum over the three channels.
+
+    Parameters
+    ----------
+    scene : Scene
+
+    Returns
+    -------
+    Comparison
+        ``.images``, ``.differences``, ``.figure()``, ``.as_dict()`` for JSON.
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> result = compare(default_scene((120, 90)))
+    >>> sorted(result.images)[:2]
+    ['shadekit_flat', 'shadekit_gouraud']
+    """
+    images = {f"vtk_{m}": vtk_render(scene, m) for m in ("flat", "gouraud", "phong")}
+    current_plan = make_plan(scene)
+    images["shadekit_flat"] = render_fields(scene, shade(scene, "flat", plan=current_plan), fields.FLAT_RGB)
+    images["shadekit_gouraud"] = render_fields(scene, shade(scene, "gouraud", plan=current_plan), fields.GOURAUD_RGB)
+    coverage = vtk_coverage(scene)
+    interior = interior_mask(coverage)
+    differences = {
+        "shadekit flat vs VTK flat": difference_stats(images["shadekit_flat"], images["vtk_flat"], interior),
+        "shadekit Gouraud vs VTK Gouraud": difference_stats(images["shadekit_gouraud"], images["vtk_gouraud"], interior),
+        "VTK Gouraud vs VTK Phong": difference_stats(images["vtk_gouraud"], images["vtk_phong"], interior),
+    }
+    notes = [VTK_GOURAUD_NOTE.replace("\n", " ")]
+    if any(isinstance(l, PointLight) for l in scene.lights) or any(any(s.material.ks) for s in scene.surfaces):
+        notes.append("flat differs from VTK's flat here by design: shadekit takes L and V at the face centroid "
+                     "(the course's rule), VTK per fragment")
+    return Comparison(scene, images, coverage, differences, current_plan.as_dict(), notes)

@@ -1,0 +1,29 @@
+"""One place that decides how shadekit's numba kernels are compiled and cached.
+
+``cache=True`` makes numba write compiled kernels next to the source (the package's
+``__pycache__``), or, where that is read-only, to the user cache; ``NUMBA_CACHE_DIR``
+overrides both (numba reads it itself). Where no location is writable numba refuses
+the decoration ("no locator available") and the import would fail; shadekit then
+compiles without a disk cache instead (every process pays the compile time again,
+see ``benchmarks/bench_raster.py`` for how long that is).
+"""
+
+from __future__ import annotations
+
+import numba
+
+__all__ = ["kernel"]
+
+
+def kernel(*, parallel: bool = False):
+    """``numba.njit(cache=True, parallel=parallel)``, falling back to no disk cache."""
+
+    def decorate(function):
+        try:
+            return numba.njit(cache=True, parallel=parallel, nogil=True)(function)
+        except RuntimeError as error:  # numba: "cannot cache function ...: no locator available"
+            if "locator" not in str(error):
+                raise
+            return numba.njit(cache=False, parallel=parallel, nogil=True)(function)
+
+    return decorate

@@ -1,0 +1,140 @@
+"""shade(): fields on mesh copies, equal to the local model at the right sample points."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+import pyvista as pv
+
+from shadekit import fields
+from shadekit.lighting import illuminate
+from shadekit.plan import plan
+from shadekit.scene import Camera, DirectionalLight, Material, PointLight, Scene, Surface
+from shadekit.scenes import default_scene, mesh_scene
+from shadekit.shading import shade
+
+from conftest import MESH_NAMES, mesh_path
+
+
+def ellipsoid_scene(material=None, lights=None, camera=None):
+    mesh = pv.ParametricEllipsoid(1.5, 1.0, 0.7, u_res=24, v_res=16).triangulate()
+    material = material or Material(color=(0.8, 0.5, 0.3), ka=0.1, kd=0.7, ks=0.4, shininess=20)
+    lights = lights or [PointLight((2, 1, 2), attenuation=(0.6, 0.2, 0.05)), DirectionalLight((-1, 0.5, 1))]
+    camera = camera or Camera(position=(0.5, -5, 2))
+    return Scene([Surface(mesh, material)], lights, camera, size=(80, 60))
+
+
+def test_flat_uses_centroids_and_face_normals():
+    scene = ellipsoid_scene()
+    mesh = shade(scene, "flat")
+    prepared = scene.surfaces[0].prepared
+    centroids = prepared.points[prepared.triangles].mean(axis=1)
+    V = np.asarray(scene.camera.position) - centroids
+    V /= np.linalg.norm(V, axis=1, keepdims=True)
+    expected = illuminate(centroids, prepared.face_normals, V, scene.lights, scene.surfaces[0].material, scene.ambient)
+    np.testing.assert_allclose(mesh.cell_data[fields.FLAT_RGB], expected.rgb, atol=1e-12)
+    for term in (fields.AMBIENT, fields.DIFFUSE, fields.SPECULAR):
+        assert mesh.cell_data[term].shape == (mesh.n_cells, 3)
+    np.testing.assert_allclose(mesh.cell_data[fields.AMBIENT] + mesh.cell_data[fields.DIFFUSE]
+                               + mesh.cell_data[fields.SPECULAR], mesh.cell_data[fields.FLAT_RGB])
+
+
+def test_gouraud_uses_vertices_and_vertex_normals():
+    scene = ellipsoid_scene(material=Material(ks=0.5, specular="blinn", shininess=40))
+    mesh = shade(scene, "gouraud")
+    prepared = scene.surfaces[0].prepared
+    V = np.asarray(scene.camera.position) - prepared.points
+    V /= np.linalg.norm(V, axis=1, keepdims=True)
+    expected = illuminate(prepared.points, prepared.vertex_normals, V, scene.lights, scene.surfaces[0].material,
+                          scene.ambient)
+    np.testing.assert_allclose(mesh.point_data[fields.GOURAUD_RGB], expected.rgb, atol=1e-12)
+
+
+def test_values_above_one_are_kept():
+    scene = ellipsoid_scene(lights=[DirectionalLight((0, -1, 1), intensity=5)])
+    assert shade(scene, "gouraud").point_data[fields.GOURAUD_RGB].max() > 1
+
+
+def test_several_surfaces_give_a_multiblock():
+    block = shade(default_scene((40, 30)), "flat")
+    assert isinstance(block, pv.MultiBlock) and list(block.keys()) == ["sphere", "plane"]
+    assert fields.FLAT_RGB in block["plane"].cell_data
+
+
+def test_bad_model_is_named():
+    with pytest.raises(ValueError, match="model"):
+        shade(default_scene((40, 30)), "phong-ish")
+
+
+def test_mesh_with_degenerate_faces_shades_finite_and_reports():
+    sphere = pv.Sphere(theta_resolution=10, phi_resolution=8).triangulate()
+    sphere.point_data.clear()
+    faces = np.vstack([sphere.regular_faces, [[0, 0, 1], [2, 2, 2]]])
+    mesh = pv.PolyData(sphere.points, faces=np.hstack([np.full((len(faces), 1), 3), faces]).ravel())
+    scene = Scene([Surface(mesh, Material(ks=0.3))], [PointLight((0, 0, 3))], Camera((0, -4, 1)))
+    for model in ("flat", "gouraud"):
+        out = shade(scene, model)
+        data = out.cell_data if model == "flat" else out.point_data
+        assert np.all(np.isfinite(data[fields.MODEL_FIELDS[model]]))
+    assert scene.surfaces[0].prepared.report.degenerate_faces_dropped == 2
+    assert "degenerate_faces_dropped" in out.field_data["shadekit_preparation"][0]
+
+
+@pytest.mark.parametrize("name", MESH_NAMES)
+def test_real_meshes_shade_to_finite_values(name):
+    mesh = pv.read(mesh_path(name))
+    scene = mesh_scene(mesh, size=(64, 64), weld=(name == "spot"), feature_angle=30 if name == "fandisk" else None)
+    for model in ("flat", "gouraud"):
+        out = shade(scene, model)
+        data = out.cell_data if model == "flat" else out.point_data
+        values = data[fields.MODEL_FIELDS[model]]
+        assert np.all(np.isfinite(values)) and values.min() >= 0 and values.max() > 0.1
+
+
+# ---------------------------------------------------------------- the planner
+
+def test_plan_skips_what_the_scene_does_not_call_for():
+    matte = ellipsoid_scene(material=Material(ks=0), lights=[DirectionalLight((0, 0, 1))])
+    p = plan(matte)
+    assert not p.runs("specular") and "ks" in p.surfaces[0].decisions["specular"].reason
+    assert not p.runs("attenuation")
+    dark = Scene(matte.surfaces, [], matte.camera)
+    p = plan(dark)
+    assert not p.runs("diffuse") and "no lights" in p.surfaces[0].decisions["diffuse"].reason
+    assert "skipped" in str(p)
+
+
+def test_plan_constant_halfway_for_blinn_with_everything_at_infinity():
+    scene = ellipsoid_scene(material=Material(ks=0.5, specular="blinn"), lights=[DirectionalLight((1, 1, 1))],
+                            camera=Camera((0, -5, 2), parallel_scale=2))
+    assert plan(scene).runs("constant_halfway")
+    assert not plan(ellipsoid_scene(material=Material(ks=0.5, specular="blinn"))).runs("constant_halfway")
+
+
+def test_unneeded_terms_give_the_same_result_faster():
+    mesh = pv.ParametricEllipsoid(1.5, 1.0, 0.7, u_res=400, v_res=300).triangulate()
+    material = Material(ks=0.0)
+    lights = [PointLight((2, 1, 2))]  # attenuation (1, 0, 0): fat = 1
+    scene = Scene([Surface(mesh, material)], lights, Camera((0, -5, 2)))
+    surface = scene.surfaces[0]
+    points, normals = surface.prepared.points, surface.prepared.vertex_normals
+    V = np.asarray(scene.camera.position) - points
+    V /= np.linalg.norm(V, axis=1, keepdims=True)
+    planned = plan(scene).surfaces[0].terms
+    assert planned == {"ambient", "diffuse"}
+
+    def best_of(terms, repeats=5):
+        times = []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            result = illuminate(points, normals, V, lights, material, scene.ambient, terms=terms)
+            times.append(time.perf_counter() - start)
+        return min(times), result
+
+    # a user who switched nothing off: ks = 0 is then still multiplied through
+    full_time, full = best_of({"ambient", "diffuse", "specular", "attenuation"})
+    fast_time, fast = best_of(planned)
+    np.testing.assert_allclose(fast.rgb, full.rgb, atol=1e-15)
+    assert fast_time < full_time
