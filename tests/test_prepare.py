@@ -123,3 +123,22 @@ def test_real_meshes_prepare_with_finite_normals(name):
         assert prepared.report.polygons_triangulated > 0
     if name == "fandisk":
         assert prepared.report.crease_vertices_added > 0
+
+
+def test_inward_wound_closed_surface_is_turned_outward():
+    # VTK's parametric ellipsoid is wound inward, with inward normals
+    ellipsoid = pv.ParametricEllipsoid(1.5, 1.0, 0.7, u_res=20, v_res=12)
+    prepared = prepare_mesh(ellipsoid)
+    assert prepared.report.orientation_flipped and prepared.report.boundary_edges == 0
+    outward = np.einsum("ij,ij->i", prepared.face_normals, prepared.face_centroids - prepared.points.mean(axis=0))
+    assert np.all(outward > 0)
+    referenced = np.linalg.norm(prepared.vertex_normals, axis=1) > 0
+    radial = np.einsum("ij,ij->i", prepared.vertex_normals, prepared.points)
+    assert np.all(radial[referenced] > 0)
+
+
+def test_open_surface_keeps_its_winding():
+    plane = pv.Plane(direction=(0, 0, -1))
+    prepared = prepare_mesh(plane)
+    assert not prepared.report.orientation_flipped and prepared.report.boundary_edges > 0
+    np.testing.assert_allclose(prepared.face_normals[:, 2], -1)

@@ -14,6 +14,7 @@ from shadekit.plan import plan
 from shadekit.scene import Camera, DirectionalLight, Material, PointLight, Scene, Surface
 from shadekit.scenes import default_scene, mesh_scene
 from shadekit.shading import shade
+from shadekit.shading.surface import toward_viewer
 
 from conftest import MESH_NAMES, mesh_path
 
@@ -33,7 +34,10 @@ def test_flat_uses_centroids_and_face_normals():
     centroids = prepared.points[prepared.triangles].mean(axis=1)
     V = np.asarray(scene.camera.position) - centroids
     V /= np.linalg.norm(V, axis=1, keepdims=True)
-    expected = illuminate(centroids, prepared.face_normals, V, scene.lights, scene.surfaces[0].material, scene.ambient)
+    facing = np.einsum("ij,ij->i", prepared.face_normals, V) >= 0
+    normals = np.where(facing[:, None], prepared.face_normals, -prepared.face_normals)
+    assert (~facing).sum() > 10  # some faces are seen from behind, and lit from their visible side
+    expected = illuminate(centroids, normals, V, scene.lights, scene.surfaces[0].material, scene.ambient)
     np.testing.assert_allclose(mesh.cell_data[fields.FLAT_RGB], expected.rgb, atol=1e-12)
     for term in (fields.AMBIENT, fields.DIFFUSE, fields.SPECULAR):
         assert mesh.cell_data[term].shape == (mesh.n_cells, 3)

@@ -151,6 +151,9 @@ def plot_rgb_cmy_cubes(filename=None, *, window_size=(1400, 700), resolution: in
             f"{name_of[tuple(rgb)]} ({', '.join(f'{v:g}' for v in point)})"
             for point, rgb in zip(corners.tolist(), corner_rgb.tolist())
         ]
+        camera = np.array([3.2, -2.0, 2.4])
+        hidden = int(np.argmax(np.linalg.norm(corners - camera, axis=1)))
+        labels[hidden] += " (behind)"
         plotter.add_point_labels(corners, labels, font_size=14, point_size=10,
                                  point_color="black", shape_opacity=0.7, always_visible=True)
         for axis in range(3):
@@ -285,7 +288,6 @@ def plot_hexcones(filename=None, *, path_colours=DEFAULT_PATH_COLOURS, opacity: 
     ):
         plotter.subplot(0, column)
         plotter.set_background("white")
-        plotter.enable_depth_peeling(number_of_peels=8, occlusion_ratio=0.0)
         _add_hexcone_scene(plotter, pv, model, (c1, c2), opacity)
         plotter.add_text(title, font_size=13, color="black", position="upper_edge")
         plotter.add_text(
@@ -294,8 +296,9 @@ def plot_hexcones(filename=None, *, path_colours=DEFAULT_PATH_COLOURS, opacity: 
             " grey chords: complements",
             font_size=10, color="black", position="lower_left",
         )
-        plotter.camera_position = [(2.6, -3.2, 2.5), (0, 0, 0.45), (0, 0, 1)]
-        plotter.camera.zoom(1.05)
+        eye = (2.4, -3.0, 2.7) if model == "hsv" else (2.5, -3.1, 1.7)
+        plotter.camera_position = [eye, (0, 0, 0.45), (0, 0, 1)]
+        plotter.camera.zoom(0.95)
     return _show_plotter(plotter, filename)
 
 
@@ -434,7 +437,7 @@ def plot_interpolation_strips(filename=None, *, pairs=DEFAULT_PAIRS,
             ax = axes[row, column]
             strip = np.clip(interpolate(c1, c2, t, space=space), 0, 1)
             ax.imshow(strip[None, :, :], aspect="auto", extent=(0, 1, 0, 1))
-            mid = interpolate(c1, c2, 0.5, space=space)
+            mid = np.clip(interpolate(c1, c2, 0.5, space=space), 0, 1) + 0.0  # no "-0.00"
             ax.axvline(0.5, color="black", lw=0.8)
             ax.set_yticks([])
             ax.set_xticks([0, 0.5, 1] if row == len(spaces) - 1 else [])
@@ -504,8 +507,9 @@ def plot_spectrum(filename=None, *, start: float = 380.0, stop: float = 780.0, s
     for ax in axes[:2]:
         ax.set_yticks([])
     ax = axes[2]
-    for i in range(steps - 1):
-        ax.fill_between(nm[i:i + 2], v[i:i + 2], color=rgb[i], lw=0)
+    under_curve = ax.fill_between(nm, v, color="none", lw=0)
+    fill = ax.imshow(rgb[None], aspect="auto", extent=(start, stop, 0, 1.0))
+    fill.set_clip_path(under_curve.get_paths()[0], transform=ax.transData)
     ax.plot(nm, v, color="black", lw=1.5, label="V(\u03bb), CIE 1924 photopic")
     peak = nm[np.argmax(v)]
     ax.axvline(peak, color="black", ls="--", lw=0.8)

@@ -71,6 +71,7 @@ ACHROMATIC_TOLERANCE = 1e-9
 # An angle step (radians, seen from the white point) below this is not a move
 # along the spectral locus but noise in the tabulated data (~1e-7 above 700 nm).
 _LOCUS_ANGLE_EPS = 1e-6
+_ANGLE_SLACK = 1e-9
 
 
 def _import_colour():
@@ -244,12 +245,9 @@ def _interp_table(nm, table: np.ndarray) -> np.ndarray:
     grid = tables.wavelengths
     outside = ~((nm >= grid[0]) & (nm <= grid[-1]))  # NaN counts as outside
     if table.ndim == 1:
-        result = np.interp(nm, grid, table)
-        result[outside] = np.nan
-        return result
+        return np.where(outside, np.nan, np.interp(nm, grid, table))
     result = np.stack([np.interp(nm, grid, table[:, k]) for k in range(table.shape[1])], axis=-1)
-    result[outside] = np.nan
-    return result
+    return np.where(outside[..., None], np.nan, result)
 
 
 def _wavelength_array(nm) -> np.ndarray:
@@ -513,7 +511,11 @@ def _construction(rgb, encoded: bool) -> _Construction:
     linear = _linear_rgb(rgb, encoded)
     black = np.all(linear == 0, axis=-1)
     achromatic = black | (distance <= ACHROMATIC_TOLERANCE)
-    purple = ~achromatic & ((angle < tables.angle_min) | (angle > tables.angle_max))
+    # Rounding (decode, matrix) moves the angle by ~1e-15: a 1e-9 rad slack keeps
+    # every tabulated wavelength's own chromaticity spectral.
+    purple = ~achromatic & (
+        (angle < tables.angle_min - _ANGLE_SLACK) | (angle > tables.angle_max + _ANGLE_SLACK)
+    )
 
     spectral_nm, spectral_hit = _locus_hit(direction, tables)
     complement_nm, complement_hit = _locus_hit(-direction, tables)

@@ -32,10 +32,8 @@ def view_basis(position, focal_point, view_up) -> np.ndarray:
 
     Examples
     --------
-    >>> view_basis((0, 0, 5), (0, 0, 0), (0, 1, 0)).round(6)
-    array([[1., 0., 0.],
-           [0., 1., 0.],
-           [0., 0., 1.]])
+    >>> bool(np.allclose(view_basis((0, 0, 5), (0, 0, 0), (0, 1, 0)), np.eye(3)))
+    True
     """
     position = np.asarray(position, dtype=float)
     normal = position - np.asarray(focal_point, dtype=float)

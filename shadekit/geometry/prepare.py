@@ -28,6 +28,10 @@ class PreparationReport:
     degenerate_faces_dropped : zero-area faces (also faces that collapsed by welding)
     zero_normal_vertices : referenced vertices whose normal sum vanished (normal set to 0)
     unreferenced_points : points no valid face uses (normal 0; they do not shade)
+    boundary_edges : edges used by one face only, with points compared by position
+        (so texture seams do not count); 0 for a closed surface
+    orientation_flipped : a closed surface wound inward was turned outward (given
+        normals that agreed with the inward winding are turned with it)
     crease_vertices_added : copies made by feature-angle splitting
     normals_source : "given" (the mesh's active point normals) or the rule used
     """
@@ -43,6 +47,8 @@ class PreparationReport:
     unreferenced_points: int
     crease_vertices_added: int
     normals_source: str
+    boundary_edges: int = 0
+    orientation_flipped: bool = False
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -53,7 +59,8 @@ class PreparationReport:
             f"{self.input_cells} cells -> {self.output_triangles} triangles; "
             f"{self.polygons_triangulated} polygons triangulated, {self.points_welded} points welded, "
             f"{self.degenerate_faces_dropped} degenerate faces dropped, "
-            f"{self.zero_normal_vertices} zero-normal vertices, {self.crease_vertices_added} crease copies; "
+            f"{self.zero_normal_vertices} zero-normal vertices, {self.crease_vertices_added} crease copies, "
+            f"{self.boundary_edges} boundary edges{', winding flipped outward' if self.orientation_flipped else ''}; "
             f"normals: {self.normals_source}"
         )
 
@@ -213,6 +220,28 @@ def split_creases(triangles: np.ndarray, face_normals: np.ndarray, feature_angle
     return index_of_fan[new_corner_vertex.ravel()].reshape(m, 3), sources
 
 
+def boundary_edge_count(points: np.ndarray, triangles: np.ndarray) -> int:
+    """Edges used by exactly one triangle, points identified by position.
+
+    Examples
+    --------
+    >>> boundary_edge_count(np.eye(3), np.array([[0, 1, 2]]))
+    3
+    """
+    _, by_position = np.unique(points, axis=0, return_inverse=True)
+    corners = by_position.ravel()[triangles]
+    edges = np.sort(np.concatenate([corners[:, [0, 1]], corners[:, [1, 2]], corners[:, [2, 0]]]), axis=1)
+    _, counts = np.unique(edges, axis=0, return_counts=True)
+    return int(np.sum(counts == 1))
+
+
+def signed_volume(points: np.ndarray, triangles: np.ndarray) -> float:
+    """Volume enclosed by a closed triangle mesh, positive when wound outward (CCW seen from outside)."""
+    local = points - points.mean(axis=0)
+    a, b, c = (local[triangles[:, k]] for k in range(3))
+    return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0)
+
+
 def prepare_mesh(mesh: pv.DataSet, *, normals: str = "mean", weld: bool = False,
                  feature_angle: float | None = None) -> PreparedMesh:
     """Triangulate, optionally weld and split creases, drop degenerate faces, compute normals.
@@ -249,6 +278,18 @@ def prepare_mesh(mesh: pv.DataSet, *, normals: str = "mean", weld: bool = False,
     valid = ~degenerate
     triangles, source = triangles[valid], source[valid]
     face_normals, face_areas = face_normals[valid], face_areas[valid]
+    boundary = boundary_edge_count(points, triangles) if len(triangles) else 0
+    # A closed surface wound inward would be lit from inside; turn it outward. An open
+    # surface has no inside, so its winding is kept as given.
+    flipped = bool(boundary == 0 and len(triangles) and signed_volume(points, triangles) < 0)
+    if flipped:
+        if given is not None:
+            # Given normals that agreed with the inward winding are inward too: turn them with it.
+            agreement = np.einsum("mi,mi->m", given[triangles].sum(axis=1), face_normals)
+            if np.sum(agreement > 0) > np.sum(agreement < 0):
+                given = -given
+        triangles = triangles[:, ::-1].copy()
+        face_normals = -face_normals
     added = 0
     if given is not None:
         point_normals, zero = normalize(given)
@@ -268,6 +309,7 @@ def prepare_mesh(mesh: pv.DataSet, *, normals: str = "mean", weld: bool = False,
         output_triangles=len(triangles), polygons_triangulated=polygons_split, points_welded=int(welded),
         degenerate_faces_dropped=int(degenerate.sum()), zero_normal_vertices=int(np.sum(zero & referenced)),
         unreferenced_points=int(np.sum(~referenced)), crease_vertices_added=int(added), normals_source=source_rule,
+        boundary_edges=boundary, orientation_flipped=flipped,
     )
     if len(triangles) == 0:
         raise ValueError(f"mesh has no non-degenerate faces ({report.degenerate_faces_dropped} degenerate)")

@@ -13,7 +13,7 @@ from shadekit.lighting import Illumination, illuminate, view_vectors
 from shadekit.plan import Plan, plan as make_plan
 from shadekit.scene import Scene, Surface
 
-__all__ = ["shade", "shade_surface", "sample_points"]
+__all__ = ["shade", "shade_surface", "sample_points", "toward_viewer"]
 
 
 def sample_points(surface: Surface, model: str) -> tuple[np.ndarray, np.ndarray]:
@@ -31,11 +31,32 @@ def sample_points(surface: Surface, model: str) -> tuple[np.ndarray, np.ndarray]
     return prepared.points, prepared.vertex_normals
 
 
+def toward_viewer(face_normals: np.ndarray, V: np.ndarray) -> np.ndarray:
+    """Flip the normals of faces seen from behind: VTK's two-sided rule, per face.
+
+    A planar face is seen from the same side at all its points, so testing ``N·V``
+    at the centroid decides exactly what VTK decides per fragment (``gl_FrontFacing``).
+
+    Parameters
+    ----------
+    face_normals : (m, 3) ; V : (m, 3) or (3,) unit vectors toward the viewer
+
+    Examples
+    --------
+    >>> toward_viewer(np.array([[0., 0, 1], [0, 0, -1]]), np.array([0., 0, 1]))[:, 2].tolist()
+    [1.0, 1.0]
+    """
+    facing = np.sum(face_normals * V, axis=-1)
+    return np.where((facing < 0)[..., None], -face_normals, face_normals)
+
+
 def shade_surface(scene: Scene, index: int, model: str, *, terms=None) -> tuple[pv.PolyData, Illumination]:
     """Shade one surface of ``scene``; returns the field-carrying copy and the raw terms."""
     surface = scene.surfaces[index]
     points, normals = sample_points(surface, model)
     V = view_vectors(points, scene.camera)
+    if model == "flat":
+        normals = toward_viewer(normals, V)
     result = illuminate(points, normals, V, scene.lights, surface.material, scene.ambient, terms=terms)
     mesh = surface.prepared.to_polydata()
     data = mesh.cell_data if model == "flat" else mesh.point_data
@@ -56,8 +77,11 @@ def shade(scene: Scene, model: str = "gouraud", *, plan: Plan | None = None) -> 
     scene : Scene
     model : {"flat", "gouraud"}
         ``"flat"``: one colour per face from the face normal, with L and V at the
-        face centroid, in ``cell_data["flat_rgb"]``. ``"gouraud"``: one colour per
-        vertex from the vertex normal, in ``point_data["gouraud_rgb"]``.
+        face centroid, in ``cell_data["flat_rgb"]``; a face seen from behind is lit
+        with its normal flipped (VTK's two-sided rule). ``"gouraud"``: one colour per
+        vertex from the vertex normal, in ``point_data["gouraud_rgb"]``. Vertex
+        normals are not flipped (a vertex has no facing; the per-fragment renderer
+        chooses per triangle), so the inside of an open surface is lit as its outside.
     plan : Plan, optional, keyword-only
         Defaults to ``shadekit.plan(scene)``; terms it skips are zero.
 

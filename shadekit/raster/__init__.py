@@ -1,0 +1,12 @@
+"""Software rasterization: a z-buffer of fragments (face, barycentrics, depth) per pixel.
+
+``rasterize(scene)`` projects and clips the scene's triangles exactly as OpenGL does
+(so as VTK draws them) and returns a frozen :class:`Fragments` record; shading models
+read it with array code. :mod:`shadekit.raster.scanline` is the course's incremental
+scanline interpolator, an alternative to barycentric evaluation.
+"""
+
+from shadekit.raster.fragments import Fragments, ScreenTriangles
+from shadekit.raster.rasterize import project, rasterize
+
+__all__ = ["Fragments", "ScreenTriangles", "project", "rasterize"]

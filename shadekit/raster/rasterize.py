@@ -1,0 +1,177 @@
+"""Scene -> Fragments: project, clip in clip space, snap, rasterize with a z-buffer.
+
+The stages, each a few lines here and a kernel in :mod:`shadekit.raster.kernels`:
+
+1. world -> clip coordinates with VTK's own view and projection matrices (float64);
+2. triangles entirely outside one clipping plane are dropped, triangles crossing the
+   near or far plane (or a distant guard band around the viewport, which only keeps
+   the fixed-point arithmetic in range) are clipped into smaller ones, never dropped
+   or wrapped through the eye;
+3. perspective divide, viewport transform, snap to 1/256 pixel;
+4. rows are binned in bands and the bands rasterized in parallel (depth and triangle
+   per pixel only), then the winner's barycentrics are resolved once per pixel.
+
+Transparency (a later pass) needs every fragment of a pixel in depth order, not just
+the nearest. The structure is ready for it: ``draw_depth`` is the only stage that
+keeps one fragment; a per-pixel list mode is the same band loop run twice (count
+fragments per pixel, prefix-sum the counts, write ``(depth, primitive)`` pairs into
+the slots, sort each pixel's slice by depth) followed by the same ``resolve`` on each
+entry. The record it returns would be ``Fragments`` with a leading layer axis.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shadekit.raster import kernels
+from shadekit.raster.fragments import Fragments, ScreenTriangles
+from shadekit.scene import Scene
+
+__all__ = ["rasterize", "project", "BAND_HEIGHT"]
+
+#: Rows per parallel work item of the raster loop.
+BAND_HEIGHT = 16
+#: The guard band: |x|, |y| up to this many pixels beyond the viewport are kept
+#: without clipping (keeps int64 edge functions exact: 2^20 px * 256 squared < 2^63).
+GUARD_PIXELS = 2 ** 19
+
+
+def _scene_arrays(scene: Scene) -> tuple[np.ndarray, ...]:
+    """Every surface's points and triangles in one index space, and the face and point offsets."""
+    points, triangles, face_offsets, point_offsets = [], [], [0], [0]
+    for surface in scene.surfaces:
+        prepared = surface.prepared
+        points.append(prepared.points)
+        triangles.append(prepared.triangles + point_offsets[-1])
+        point_offsets.append(point_offsets[-1] + len(prepared.points))
+        face_offsets.append(face_offsets[-1] + len(prepared.triangles))
+    return (np.concatenate(points), np.ascontiguousarray(np.concatenate(triangles), dtype=np.int64),
+            np.asarray(face_offsets, dtype=np.int64), np.asarray(point_offsets, dtype=np.int64))
+
+
+def project(scene: Scene, points) -> np.ndarray:
+    """World points to clip coordinates with the scene camera's matrices.
+
+    Parameters
+    ----------
+    scene : Scene
+        Its camera, aspect and clipping range.
+    points : array_like, shape (..., 3)
+        World positions.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 4)
+        OpenGL clip coordinates (x, y, z, w); NDC is ``xyz / w``.
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> scene = default_scene((40, 30))
+    >>> clip = project(scene, scene.camera.focal_point)
+    >>> (clip[:2] / clip[3]).round(12).tolist()
+    [0.0, 0.0]
+    """
+    points = np.asarray(points, dtype=np.float64)
+    camera = scene.camera
+    matrix = camera.projection_matrix(scene.aspect, scene.clipping_range()) @ camera.view_matrix()
+    return points @ matrix[:, :3].T + matrix[:, 3]
+
+
+def _planes(width: int, height: int) -> np.ndarray:
+    """Clipping planes ``a x + b y + c z + d w >= 0``: near, far, then the guard band."""
+    gx = 2.0 * GUARD_PIXELS / width
+    gy = 2.0 * GUARD_PIXELS / height
+    return np.array([[0, 0, 1, 1], [0, 0, -1, 1], [-1, 0, 0, gx], [1, 0, 0, gx],
+                     [0, -1, 0, gy], [0, 1, 0, gy]], dtype=np.float64)
+
+
+def _screen_triangles(scene: Scene) -> ScreenTriangles:
+    """Project, classify, clip and snap every triangle of the scene."""
+    width, height = scene.size
+    points, triangles, face_offsets, point_offsets = _scene_arrays(scene)
+    clip = project(scene, points)
+    planes = _planes(width, height)
+    inside = clip @ planes.T >= 0  # (n, planes)
+    corner_inside = inside[triangles]  # (m, 3, planes)
+    all_in = corner_inside.all(axis=(1, 2))
+    outside_one_plane = (~corner_inside).all(axis=1).any(axis=1)
+    crossing = np.flatnonzero(~all_in & ~outside_one_plane)
+    kept = np.flatnonzero(all_in)
+    new_clip, sub_triangles, sub_source, sub_barycentric = kernels.clip_triangles(
+        clip, triangles, crossing.astype(np.int64), planes, len(points))
+    clip = np.concatenate([clip, new_clip])
+    draw = np.concatenate([triangles[kept], sub_triangles])
+    source = np.concatenate([kept, sub_source])
+    clip_slot = np.concatenate([np.full(len(kept), -1, np.int64), np.arange(len(sub_source), dtype=np.int64)])
+    if len(sub_source):
+        order = np.argsort(source, kind="stable")  # draw in face order, like OpenGL
+        draw, source, clip_slot = draw[order], source[order], clip_slot[order]
+    w = clip[:, 3]
+    valid = w > 0  # vertices only used by clipped-away triangles may have w <= 0
+    safe_w = np.where(valid, w, 1.0)
+    ndc = clip[:, :3] / safe_w[:, None]
+    window = np.stack([(ndc[:, 0] + 1.0) * (width / 2.0), (ndc[:, 1] + 1.0) * (height / 2.0)], axis=1)
+    limit = 4.0 * GUARD_PIXELS  # values beyond it are only ever used by dropped triangles
+    fixed = np.rint(np.clip(np.where(valid[:, None], window, 0.0), -limit, limit) * kernels.SUBPIXEL).astype(np.int64)
+    return ScreenTriangles(
+        window_x=np.ascontiguousarray(fixed[:, 0]), window_y=np.ascontiguousarray(fixed[:, 1]),
+        depth=np.where(valid, ndc[:, 2], 0.0), inv_w=np.where(valid, 1.0 / safe_w, 0.0),
+        triangles=np.ascontiguousarray(draw, dtype=np.int64), source_face=source.astype(np.int64),
+        clip_slot=clip_slot, clip_barycentric=np.ascontiguousarray(sub_barycentric),
+        face_offsets=face_offsets, point_offsets=point_offsets, faces=triangles, subpixel=kernels.SUBPIXEL,
+    )
+
+
+def rasterize(scene: Scene, *, perspective_correct: bool = True) -> Fragments:
+    """Rasterize every surface of ``scene`` with a z-buffer, as OpenGL (and so VTK) does.
+
+    Projection, viewport, pixel centres (half-integers), the fill rule for pixel
+    centres on shared edges, near/far clipping and the ``GL_LEQUAL`` depth test all
+    follow OpenGL as Mesa's llvmpipe implements it, so the covered pixels are VTK's
+    (up to silhouette pixels, where float32 rounding decides). No face is culled:
+    back faces are drawn and flagged in ``front_facing``.
+
+    Parameters
+    ----------
+    scene : Scene
+        Surfaces (their prepared triangles), camera, size.
+    perspective_correct : bool, keyword-only
+        True: barycentrics interpolate like OpenGL's vertex attributes (linear in
+        world space). False: linear in screen space, like the course's scanline
+        (where a face was clipped, linear between the clipped corners, like GLSL's
+        ``noperspective``).
+
+    Returns
+    -------
+    Fragments
+        Per pixel (H, W), row 0 at the top.
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> fragments = rasterize(default_scene((80, 60)))
+    >>> fragments.face_id.shape, bool(fragments.coverage.any())
+    ((60, 80), True)
+    >>> bool(abs(fragments.barycentric[fragments.coverage].sum(axis=-1) - 1).max() < 1e-12)
+    True
+    """
+    if not isinstance(scene, Scene):
+        raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
+    if not isinstance(perspective_correct, bool):
+        raise TypeError(f"perspective_correct must be a bool, got {perspective_correct!r}")
+    width, height = scene.size
+    screen = _screen_triangles(scene)
+    X, Y = screen.window_x, screen.window_y
+    band_start, band_triangles = kernels.bin_rows(X, Y, screen.triangles, width, height, BAND_HEIGHT)
+    depth, primitive = kernels.draw_depth(X, Y, screen.depth, screen.triangles, band_start, band_triangles,
+                                          width, height, BAND_HEIGHT, kernels.FILL_RULE)
+    barycentric, front, face = kernels.resolve(X, Y, screen.inv_w, screen.triangles, screen.clip_slot,
+                                               screen.clip_barycentric, screen.source_face, primitive,
+                                               perspective_correct)
+    coverage = face >= 0
+    surface_id = np.where(coverage, np.searchsorted(screen.face_offsets, face, side="right") - 1, -1)
+    face_id = np.where(coverage, face - screen.face_offsets[np.maximum(surface_id, 0)], -1)
+    return Fragments(surface_id=surface_id, face_id=face_id, barycentric=barycentric, depth=depth,
+                     coverage=coverage, front_facing=front & coverage, primitive_id=primitive,
+                     perspective_correct=perspective_correct, screen=screen)

@@ -1,0 +1,271 @@
+"""Flat, Gouraud and Phong shading at every pixel: rasterize once, then shade with array code.
+
+The three models read the same :class:`~shadekit.raster.Fragments` and differ only in
+where the local model is evaluated (PyTorch3D's layout):
+
+- ``"flat"``: once per face, at its centroid with its face normal (exactly the
+  values of ``shade(scene, "flat")``), copied to the face's pixels;
+- ``"gouraud"``: once per vertex with the vertex normal (exactly
+  ``shade(scene, "gouraud")``), colours interpolated with the fragment's
+  barycentrics. This is the course's Gouraud, which VTK cannot draw (VTK's
+  "Gouraud" lights every fragment, like its Phong);
+- ``"phong"``: normals interpolated with the perspective-correct barycentrics,
+  renormalised, and the full model evaluated at every fragment with L and V from the
+  fragment's world position (reconstructed from the same barycentrics). This is
+  what VTK draws for both its "Gouraud" and "Phong".
+
+Back faces (clockwise on screen, OpenGL's ``!gl_FrontFacing``) are lit with the
+normal flipped, VTK's two-sided rule: without it the inside of an open mesh and the
+underside of a plane would be black, and VTK's pixels could not be matched. For
+flat and Gouraud shading the model is then evaluated a second time at the same
+sample points with the negated normals, for the surfaces that show back faces.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pyvista as pv
+
+from shadekit import fields
+from shadekit._validate import as_choice
+from shadekit.geometry.normals import normalize
+from shadekit.lighting import Illumination, illuminate, view_vectors
+from shadekit.plan import plan as make_plan
+from shadekit.raster import Fragments, rasterize
+from shadekit.raster import illumination as compiled
+from shadekit.scene import Scene
+from shadekit.shading.surface import sample_points
+
+__all__ = ["Frame", "render", "MODELS"]
+
+#: Shading models :func:`render` knows.
+MODELS = ("flat", "gouraud", "phong")
+
+
+@dataclass(frozen=True, eq=False)
+class Frame:
+    """A rendered picture and what produced it.
+
+    Attributes
+    ----------
+    model : {"flat", "gouraud", "phong"}
+    rgb : (H, W, 3) float64
+        Linear RGB, unclamped (a highlight may exceed 1); the scene's background
+        where uncovered. Row 0 at the top.
+    ambient, diffuse, specular : (H, W, 3) float64
+        The terms of the local model (``rgb = ambient + diffuse + specular`` where
+        covered), 0 where uncovered.
+    fragments : Fragments
+        The z-buffer the picture was shaded from.
+    """
+
+    model: str
+    rgb: np.ndarray
+    ambient: np.ndarray
+    diffuse: np.ndarray
+    specular: np.ndarray
+    fragments: Fragments
+
+    @property
+    def coverage(self) -> np.ndarray:
+        """(H, W) bool, pixels some surface covers."""
+        return self.fragments.coverage
+
+    @property
+    def depth(self) -> np.ndarray:
+        """(H, W) float64, NDC z of the visible fragment, +inf where uncovered."""
+        return self.fragments.depth
+
+    @property
+    def face_id(self) -> np.ndarray:
+        """(H, W) int64, the visible face of its surface, -1 where uncovered."""
+        return self.fragments.face_id
+
+    @property
+    def surface_id(self) -> np.ndarray:
+        """(H, W) int64, index into ``scene.surfaces``, -1 where uncovered."""
+        return self.fragments.surface_id
+
+    def to_uint8(self) -> np.ndarray:
+        """(H, W, 3) uint8: ``rgb * 255`` rounded to nearest and saturated, as OpenGL writes it.
+
+        Examples
+        --------
+        >>> from shadekit.scenes import default_scene
+        >>> render(default_scene((40, 30)), "flat").to_uint8().dtype
+        dtype('uint8')
+        """
+        return np.clip(np.rint(self.rgb * 255.0), 0, 255).astype(np.uint8)
+
+    def to_image(self) -> pv.ImageData:
+        """The frame as a ``pv.ImageData`` that shows the pixels exactly.
+
+        One cell per pixel (``dimensions = (W + 1, H + 1, 1)``, spacing 1, origin 0,
+        so pixel centres are at half-integers and image row 0 is the top row, y = H - 1/2).
+        Cell data: the model's colour (``flat_rgb``, ``gouraud_rgb`` or ``phong_rgb``,
+        float64, active scalars), ``ambient``, ``diffuse``, ``specular``, and
+        ``coverage``, ``depth``, ``face_id``, ``surface_id``. Show it with
+        ``rgb=True, lighting=False`` and a parallel camera with ``parallel_scale = H / 2``
+        (ARCHITECTURE.md); the float colours display clipped to [0, 1].
+
+        Examples
+        --------
+        >>> from shadekit.scenes import default_scene
+        >>> image = render(default_scene((40, 30)), "phong").to_image()
+        >>> image.dimensions, image.cell_data["phong_rgb"].shape
+        ((41, 31, 1), (1200, 3))
+        """
+        height, width = self.rgb.shape[:2]
+        image = pv.ImageData(dimensions=(width + 1, height + 1, 1))
+
+        def cells(array):
+            array = np.flipud(array)
+            return array.reshape(height * width, *array.shape[2:])
+
+        image.cell_data[fields.MODEL_FIELDS[self.model]] = cells(self.rgb)
+        image.cell_data[fields.AMBIENT] = cells(self.ambient)
+        image.cell_data[fields.DIFFUSE] = cells(self.diffuse)
+        image.cell_data[fields.SPECULAR] = cells(self.specular)
+        image.cell_data["coverage"] = cells(self.coverage.astype(np.uint8))
+        image.cell_data["depth"] = cells(self.depth)
+        image.cell_data["face_id"] = cells(self.face_id)
+        image.cell_data["surface_id"] = cells(self.surface_id)
+        image.cell_data.active_scalars_name = fields.MODEL_FIELDS[self.model]
+        return image
+
+
+def _sample_terms(scene: Scene, index: int, model: str, terms, *, flipped: bool) -> Illumination:
+    """shade()'s per-face or per-vertex terms (the same call), optionally with negated normals."""
+    surface = scene.surfaces[index]
+    points, normals = sample_points(surface, model)
+    V = view_vectors(points, scene.camera)
+    return illuminate(points, -normals if flipped else normals, V, scene.lights, surface.material,
+                      scene.ambient, terms=terms)
+
+
+def _interpolate(values: np.ndarray, corners: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """``sum_k weights[:, k] * values[corners[:, k]]``: (p, 3) from (n, 3), (p, 3) and (p, 3)."""
+    return (weights[:, 0, None] * values[corners[:, 0]] + weights[:, 1, None] * values[corners[:, 1]]
+            + weights[:, 2, None] * values[corners[:, 2]])
+
+
+def _phong_terms(scene: Scene, index: int, faces, position_weights, normal_weights, front,
+                 terms) -> tuple[np.ndarray, ...]:
+    """The model at fragments: interpolated, renormalised, two-sided normals, world positions."""
+    surface = scene.surfaces[index]
+    prepared = surface.prepared
+    corners = prepared.triangles[faces]
+    positions = _interpolate(prepared.points, corners, position_weights)
+    normals, _ = normalize(_interpolate(prepared.vertex_normals, corners, normal_weights))
+    normals[~front] *= -1.0
+    camera = scene.camera
+    # As view_vectors (and shade()): V = normalize(eye - P), or constant for a parallel camera.
+    view = -np.asarray(camera.direction, float) if camera.parallel else np.asarray(camera.position, float)
+    return compiled.illuminate_samples(positions, normals, view, not camera.parallel,
+                                       *compiled.pack_lights(scene.lights),
+                                       *compiled.pack_material(surface.material, scene.ambient, terms))
+
+
+def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = True) -> Frame:
+    """Shade every pixel of ``scene`` with the flat, Gouraud or Phong model.
+
+    Parameters
+    ----------
+    scene : Scene
+    model : {"flat", "gouraud", "phong"}
+        Where the local model is evaluated: per face, per vertex (colours
+        interpolated), or per fragment (normals interpolated); see the module docstring.
+    perspective_correct : bool, keyword-only
+        Interpolate with OpenGL's perspective-correct barycentrics (default), or
+        linearly in screen space as the course's scanline does (Gouraud colours and
+        Phong normals; world positions are always perspective-correct).
+
+    Returns
+    -------
+    Frame
+        ``frame.rgb`` (H, W, 3) float64 linear RGB, row 0 at the top;
+        ``frame.to_uint8()`` is comparable with ``vtk_render(scene, "phong")``.
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> frame = render(default_scene((80, 60)), "phong")
+    >>> frame.rgb.shape, frame.to_uint8().dtype
+    ((60, 80, 3), dtype('uint8'))
+    """
+    if not isinstance(scene, Scene):
+        raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
+    if not isinstance(model, str):
+        raise TypeError(f"model must be a str, one of {MODELS}, got {model!r}")
+    as_choice(model, "model", MODELS)
+    if not isinstance(perspective_correct, bool):
+        raise TypeError(f"perspective_correct must be a bool, got {perspective_correct!r}")
+    fragments = rasterize(scene, perspective_correct=True)
+    screen_linear = None if perspective_correct else rasterize(scene, perspective_correct=False).barycentric
+    return shade_fragments(scene, fragments, model, screen_barycentric=screen_linear)
+
+
+def shade_fragments(scene: Scene, fragments: Fragments, model: str, *, screen_barycentric=None) -> Frame:
+    """Shade already rasterized ``fragments`` of ``scene`` (see :func:`render`).
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene ``fragments`` were rasterized from.
+    fragments : Fragments
+        From :func:`shadekit.raster.rasterize`, perspective-correct.
+    model : {"flat", "gouraud", "phong"}
+    screen_barycentric : (H, W, 3) array or None, keyword-only
+        Weights to interpolate colours / normals with instead of ``fragments.barycentric``.
+
+    Returns
+    -------
+    Frame
+
+    Examples
+    --------
+    >>> from shadekit.raster import rasterize
+    >>> from shadekit.scenes import default_scene
+    >>> scene = default_scene((40, 30))
+    >>> shade_fragments(scene, rasterize(scene), "gouraud").model
+    'gouraud'
+    """
+    as_choice(model, "model", MODELS)
+    if fragments.size != scene.size:
+        raise ValueError(f"fragments must have the scene's size {scene.size}, got {fragments.size}")
+    width, height = scene.size
+    terms_out = [np.zeros((height * width, 3)) for _ in range(3)]
+    weights_image = fragments.barycentric if screen_barycentric is None else np.asarray(screen_barycentric, float)
+    plan = make_plan(scene)
+    for index in range(len(scene.surfaces)):
+        pixels, faces = fragments.pixels_of(index)
+        if pixels.size == 0:
+            continue
+        terms = plan.surfaces[index].terms
+        front = fragments.front_facing.ravel()[pixels]
+        weights = weights_image.reshape(-1, 3)[pixels]
+        if model == "phong":
+            # World positions are always perspective-correct: they are where the fragment is.
+            position_weights = fragments.barycentric.reshape(-1, 3)[pixels]
+            values = _phong_terms(scene, index, faces, position_weights, weights, front, terms)
+        else:
+            lit = _sample_terms(scene, index, model, terms, flipped=False)
+            sides = [(lit, front)]
+            if not front.all():
+                sides.append((_sample_terms(scene, index, model, terms, flipped=True), ~front))
+            values = [np.empty((pixels.size, 3)) for _ in range(3)]
+            triangles = scene.surfaces[index].prepared.triangles
+            for illumination, chosen in sides:
+                for out, term in zip(values, (illumination.ambient, illumination.diffuse, illumination.specular)):
+                    if model == "flat":
+                        out[chosen] = term[faces[chosen]]
+                    else:
+                        out[chosen] = _interpolate(term, triangles[faces[chosen]], weights[chosen])
+        for out, value in zip(terms_out, values):
+            out[pixels] = value
+    ambient, diffuse, specular = (term.reshape(height, width, 3) for term in terms_out)
+    rgb = ambient + diffuse + specular
+    rgb[~fragments.coverage] = scene.background
+    return Frame(model=model, rgb=rgb, ambient=ambient, diffuse=diffuse, specular=specular, fragments=fragments)

@@ -1,0 +1,54 @@
+"""The shadekit command and the compare figure (image regression)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pyvista as pv
+
+from shadekit.cli import main
+from shadekit.compare import compare
+from shadekit.scenes import default_scene
+
+
+def test_compare_without_a_mesh_writes_figure_and_json(tmp_path, capsys):
+    out = tmp_path / "figures" / "compare.png"
+    assert main(["compare", "--out", str(out), "--size", "120", "90"]) == 0
+    assert out.is_file()
+    record = json.loads(out.with_suffix(".json").read_text())
+    assert record["scene"]["size"] == [120, 90]
+    assert set(record["plan"]["surfaces"]) == {"sphere", "plane"}
+    for stats in record["differences"].values():
+        assert stats["pixels"] > 1000 and stats["max"] is not None
+    assert "within 1 level" in capsys.readouterr().out
+
+
+def test_compare_with_a_mesh_and_explicit_json(tmp_path):
+    mesh_file = tmp_path / "ellipsoid.vtp"
+    pv.ParametricEllipsoid(1.5, 1, 0.7, u_res=20, v_res=12).save(mesh_file)
+    json_path = tmp_path / "numbers.json"
+    assert main(["compare", str(mesh_file), "--out", str(tmp_path / "e.png"), "--json", str(json_path),
+                 "--size", "96", "96"]) == 0
+    assert json.loads(json_path.read_text())["scene"]["surfaces"][0]["triangles"] > 100
+
+
+def test_missing_mesh_file_is_a_clear_error(tmp_path):
+    import pytest
+
+    with pytest.raises(SystemExit, match="does not exist"):
+        main(["compare", str(tmp_path / "nope.obj")])
+
+
+def test_compare_figure_image_regression(verify_image_cache):
+    result = compare(default_scene((160, 120)))
+    assert result.differences["VTK Gouraud vs VTK Phong"]["max"] == 0
+    plotter = result.figure()
+    plotter.show()
+
+
+def test_vtk_gouraud_loses_nothing_true_gouraud_loses_the_highlight():
+    """The figure's point, measured: the plane's highlight is in VTK's Gouraud and not in ours."""
+    result = compare(default_scene((200, 150)))
+    ours, vtk_gouraud = result.images["shadekit_gouraud"], result.images["vtk_gouraud"]
+    assert int(vtk_gouraud.max()) - int(ours.max()) > 20

@@ -1,0 +1,34 @@
+"""Every gallery script runs off-screen and writes at least one non-trivial picture."""
+
+from __future__ import annotations
+
+import runpy
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+GALLERY = Path(__file__).resolve().parents[1] / "gallery"
+SCRIPTS = sorted(GALLERY.glob("*/plot_*.py"))
+
+
+def test_there_are_gallery_scripts():
+    assert SCRIPTS
+
+
+@pytest.mark.parametrize("script", SCRIPTS, ids=lambda p: f"{p.parent.name}/{p.name}")
+def test_gallery_script_runs_off_screen(script, tmp_path, monkeypatch):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    monkeypatch.setenv("SHADEKIT_GALLERY_OUT", str(tmp_path))
+    monkeypatch.chdir(tmp_path)
+    runpy.run_path(str(script), run_name="__main__")
+    pictures = list(tmp_path.glob("*.png"))
+    assert pictures, f"{script.name} wrote no PNG"
+    import matplotlib.pyplot as plt
+
+    for picture in pictures:
+        image = plt.imread(picture)
+        assert image.shape[0] > 50 and image.shape[1] > 50
+        assert np.std(image[..., :3]) > 0.02, f"{picture.name} is blank"

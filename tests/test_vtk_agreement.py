@@ -1,0 +1,94 @@
+"""shadekit against VTK's own pixels, where the models coincide and where they differ."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+import pyvista as pv
+
+from shadekit import fields
+from shadekit.compare import difference_stats, interior_mask
+from shadekit.scene import Camera, DirectionalLight, Material, PointLight, Scene, Surface
+from shadekit.scenes import default_scene, mesh_scene
+from shadekit.shading import shade
+from shadekit.vtkref import VTKFidelityWarning, render_fields, vtk_coverage, vtk_render
+
+
+def directional_without_specular(scene: Scene) -> Scene:
+    """Same geometry and camera, one directional light, ks = 0: flat models coincide."""
+    surfaces = [Surface(s.mesh, Material(color=s.material.color, ka=s.material.ka, kd=s.material.kd, ks=0),
+                        weld=s.weld, feature_angle=s.feature_angle, name=s.name) for s in scene.surfaces]
+    return Scene(surfaces, [DirectionalLight((0.4, -0.6, 1.0), color=(1.0, 0.9, 0.8))], scene.camera,
+                 ambient=(0.9, 1.0, 1.0), size=scene.size)
+
+
+def flat_agreement(scene: Scene) -> dict:
+    ours = render_fields(scene, shade(scene, "flat"), fields.FLAT_RGB)
+    theirs = vtk_render(scene, "flat")
+    return difference_stats(ours, theirs, interior_mask(vtk_coverage(scene)))
+
+
+def test_flat_agrees_with_vtk_flat_on_the_default_scene():
+    stats = flat_agreement(directional_without_specular(default_scene((240, 180))))
+    print("default scene, flat vs VTK flat:", stats)
+    assert stats["pixels"] > 10000
+    assert stats["within_1"] >= 0.999
+
+
+def test_flat_agrees_with_vtk_flat_on_the_bunny(bunny):
+    stats = flat_agreement(directional_without_specular(mesh_scene(bunny, size=(240, 240))))
+    print("bunny, flat vs VTK flat:", stats)
+    assert stats["pixels"] > 10000
+    assert stats["within_1"] >= 0.999
+
+
+def test_flat_differs_from_vtk_with_a_point_light_and_highlight():
+    """Measured, not hidden: VTK takes L and V per fragment, the course's flat at the centroid."""
+    scene = default_scene((240, 180))
+    stats = flat_agreement(scene)
+    print("default scene with point light and highlight, flat vs VTK flat:", stats)
+    assert stats["max"] > 5  # the two models really differ here ...
+    assert stats["mean"] < 15  # ... but the picture is the same scene
+
+
+def test_gouraud_matches_vtk_where_vertex_and_fragment_lighting_coincide():
+    """Directional light, no highlight, flat facets: the lit colour is constant per face, so
+    interpolating vertex colours equals lighting per fragment when vertex normals are face normals."""
+    cube = pv.Cube().triangulate().clean()
+    cube.point_data.clear()
+    scene = Scene([Surface(cube, Material(color=(0.8, 0.6, 0.4), ka=0.1, kd=0.8), feature_angle=10)],
+                  [DirectionalLight((0.3, 0.5, 1))], Camera((2.5, -3.0, 2.0)), size=(160, 120))
+    ours = render_fields(scene, shade(scene, "gouraud"), fields.GOURAUD_RGB)
+    stats = difference_stats(ours, vtk_render(scene, "gouraud"), interior_mask(vtk_coverage(scene)))
+    assert stats["within_1"] >= 0.999
+
+
+def test_vtk_gouraud_and_phong_are_the_same_pixels():
+    scene = default_scene((160, 120))
+    assert np.array_equal(vtk_render(scene, "gouraud"), vtk_render(scene, "phong"))
+
+
+def test_vtk_render_shape_and_orientation():
+    # a bright sphere in the upper half of the image: row 0 is the top
+    sphere = pv.Sphere(center=(0, 0.6, 0), radius=0.3)
+    scene = Scene([Surface(sphere, Material(ka=1.0, kd=0.0))], [], Camera((0, 0, 4)), size=(50, 40))
+    image = vtk_render(scene, "flat")
+    assert image.shape == (40, 50, 3) and image.dtype == np.uint8
+    rows = np.nonzero(image.max(axis=(1, 2)))[0]
+    assert rows.max() < 20
+
+
+def test_vtk_fidelity_warnings_say_what_was_drawn():
+    base = default_scene((40, 30))
+    blinn = Scene([Surface(s.mesh, Material(ks=0.5, specular="blinn", shininess=500), name=s.name)
+                   for s in base.surfaces], [PointLight((0, 0, 1.2), attenuation=(0.1, 0, 1), clamp=True)],
+                  base.camera, size=base.size)
+    with pytest.warns(VTKFidelityWarning) as record:
+        vtk_render(blinn, "phong")
+    messages = " ".join(str(w.message) for w in record)
+    assert "Blinn" in messages and "128" in messages and "unclamped" in messages
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        vtk_render(base, "flat")  # a scene VTK can express warns nothing
