@@ -16,6 +16,7 @@ from shadekit.scenes import default_scene, mesh_scene  # noqa: E402
 from shadekit.shading import shade  # noqa: E402
 from shadekit.vtkref import VTKFidelityWarning, vtk_render  # noqa: E402
 from shadekit.compare import compare  # noqa: E402
+from shadekit import accessor as _accessor  # noqa: E402,F401  (registers mesh.shadekit)
 
 __version__ = "0.1.0"
 

@@ -3,7 +3,8 @@
 ``shadekit compare [MESH] --out FILE.png [--json FILE.json] [--size W H]`` draws VTK's
 flat / "Gouraud" / Phong beside shadekit's flat / Gouraud and writes the measured
 differences, the scene and the plan as JSON (next to the PNG unless ``--json`` says
-where).
+where). ``shadekit hexcone --out FILE.png`` draws the HSV hexcone and the HLS double
+hexcone.
 """
 
 from __future__ import annotations
@@ -26,7 +27,19 @@ def _parser() -> argparse.ArgumentParser:
     compare.add_argument("--size", nargs=2, type=int, metavar=("W", "H"), help="panel size in pixels")
     compare.add_argument("--weld", action="store_true", help="merge coincident points (texture seams)")
     compare.add_argument("--feature-angle", type=float, help="split vertices on creases sharper than this (degrees)")
+    hexcone = commands.add_parser("hexcone", help="the HSV hexcone and the HLS double hexcone, side by side")
+    hexcone.add_argument("--out", default="hexcone.png", help="figure path (PNG)")
     return parser
+
+
+def _hexcone(args) -> int:
+    from shadekit.colors.plots import plot_hexcones
+
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    plot_hexcones(out)
+    print(f"wrote {out}")
+    return 0
 
 
 def _compare(args) -> int:
@@ -64,6 +77,8 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     if args.command == "compare":
         return _compare(args)
+    if args.command == "hexcone":
+        return _hexcone(args)
     return 2  # pragma: no cover - argparse rejects unknown commands
 
 

@@ -52,3 +52,9 @@ def test_vtk_gouraud_loses_nothing_true_gouraud_loses_the_highlight():
     result = compare(default_scene((200, 150)))
     ours, vtk_gouraud = result.images["shadekit_gouraud"], result.images["vtk_gouraud"]
     assert int(vtk_gouraud.max()) - int(ours.max()) > 20
+
+
+def test_hexcone_command_writes_the_figure(tmp_path):
+    out = tmp_path / "hexcone.png"
+    assert main(["hexcone", "--out", str(out)]) == 0
+    assert out.stat().st_size > 20_000

@@ -1,20 +1,5 @@
-"""The runnable examples in the colour docstrings."""
-
-import doctest
-import importlib
-
-import pytest
-
-MODULES = ["conversions", "interpolation", "spectrum", "hexcone", "plots"]
-
-
-@pytest.mark.parametrize("name", MODULES)
-def test_docstring_examples(name):
-    module = importlib.import_module(f"shadekit.colors.{name}")
-    result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS)
-    assert result.failed == 0
-    assert result.attempted > 0
-
+"""Every public colour function documents its parameters, result and a runnable example
+(the examples themselves run through pytest --doctest-modules)."""
 
 def test_every_public_function_has_an_example():
     import shadekit.colors as colors

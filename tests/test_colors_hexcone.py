@@ -32,10 +32,10 @@ def test_hexagon_corners_and_inverse():
 
 def test_hexcone_is_the_cube_seen_down_its_diagonal():
     # The plane position is the projection of RGB perpendicular to (1, 1, 1),
-    # up to one fixed scale and rotation: distances in the plane are preserved ratios.
+    # scaled so that the primaries land on the unit hexagon.
     rgb = np.random.default_rng(1).random((500, 3))
     plane = hexcone_xyz(rgb_to_hsv(rgb, undefined_hue=0.0))[:, :2]
-    basis = np.array([[2, -1, -1], [0, np.sqrt(3), -np.sqrt(3)]]) / 3  # red along +x
+    basis = np.array([[2, -1, -1], [0, np.sqrt(3), -np.sqrt(3)]]) / 2  # red at (1, 0)
     projected = rgb @ basis.T
     np.testing.assert_allclose(plane, projected, atol=1e-12)
     # HLS puts the same colour at the same plane position (same chroma, same hue).

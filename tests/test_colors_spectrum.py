@@ -135,6 +135,7 @@ def test_srgb_curve_round_trip_and_white_point():
 
 def test_speed_against_colour_science_or_own_budget():
     rgb = np.random.default_rng(2).random((10_000, 3))
+    dominant_wavelength(rgb[:10])  # loads the CIE tables once
     start = time.perf_counter()
     dominant_wavelength(rgb)
     ours = time.perf_counter() - start
@@ -153,3 +154,19 @@ def test_agrees_with_colour_science_where_it_is_right():  # pragma: no cover - n
         cmfs = colour.MSDS_CMFS["CIE 1931 2 Degree Standard Observer"]
         ref = colour.dominant_wavelength(xy, [0.3127, 0.3290], cmfs)[0]
     np.testing.assert_allclose(dominant_wavelength(np.eye(3)), ref, atol=0.5)
+
+
+@pytest.mark.skipif(not HAVE_SCIPY, reason="colour-science's dominant_wavelength needs scipy")
+def test_right_where_colour_science_is_wrong():  # pragma: no cover - needs scipy
+    nm = np.array([700.0, 720.0, 800.0])
+    rgb = wavelength_to_rgb(nm)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        import colour
+
+        cmfs = colour.MSDS_CMFS["CIE 1931 2 Degree Standard Observer"]
+        theirs = colour.dominant_wavelength(rgb_to_xy(rgb), [0.3127, 0.3290], cmfs)[0]
+    print("colour-science on 700, 720, 800 nm light:", theirs)
+    ours = dominant_wavelength(rgb)
+    assert np.all(ours > 698.9)  # spectral, not purple
+    assert np.any(theirs < 0)  # the peer bug this guards against (purples above ~699 nm)

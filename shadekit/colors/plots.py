@@ -298,7 +298,7 @@ def plot_hexcones(filename=None, *, path_colours=DEFAULT_PATH_COLOURS, opacity: 
         )
         eye = (2.4, -3.0, 2.7) if model == "hsv" else (2.5, -3.1, 1.7)
         plotter.camera_position = [eye, (0, 0, 0.45), (0, 0, 1)]
-        plotter.camera.zoom(0.95)
+        plotter.camera.zoom(0.82)  # room for the hue labels at the rim
     return _show_plotter(plotter, filename)
 
 

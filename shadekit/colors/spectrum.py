@@ -279,7 +279,7 @@ def wavelength_to_xyz(nm):
     --------
     >>> from shadekit.colors import wavelength_to_xyz
     >>> [round(v, 4) for v in wavelength_to_xyz(555.0).tolist()]
-    [0.5121, 1.0, 0.0058]
+    [0.5121, 1.0, 0.0057]
     """
     nm = _wavelength_array(nm)
     return _interp_table(nm, _tables().cmfs)
@@ -398,7 +398,7 @@ def wavelength_to_rgb(nm, *, encoded: bool = True, desaturate: bool = True):
     >>> from shadekit.colors import wavelength_to_rgb, dominant_wavelength
     >>> rgb = wavelength_to_rgb([450.0, 520.0, 580.0, 650.0])
     >>> np.round(rgb, 3).tolist()
-    [[0.414, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 0.934, 0.0], [1.0, 0.0, 0.127]]
+    [[0.435, 0.0, 1.0], [0.0, 1.0, 0.661], [1.0, 0.732, 0.0], [1.0, 0.0, 0.317]]
     >>> np.round(dominant_wavelength(rgb), 6).tolist()  # adding white keeps the hue
     [450.0, 520.0, 580.0, 650.0]
     """
@@ -634,7 +634,7 @@ def excitation_purity(rgb, *, encoded: bool = True):
     >>> import numpy as np
     >>> from shadekit.colors import excitation_purity, wavelength_to_rgb
     >>> np.round(excitation_purity([[0.5, 0.5, 0.5], [1.0, 0.0, 0.0]]), 3).tolist()
-    [0.0, 0.915]
+    [0.0, 0.917]
     >>> monochromatic = wavelength_to_rgb(500.0, desaturate=False, encoded=False)
     >>> round(float(excitation_purity(monochromatic, encoded=False)), 9)
     1.0

@@ -146,7 +146,7 @@ def _walk(x, y, corners, primitive, out):
                 i_short[c] = i_short[c] + d_short[c]
 
 
-def scanline_interpolate(fragments: Fragments, values, *, dtype=np.float64) -> np.ndarray:
+def scanline_interpolate(fragments: Fragments, values, *, back_values=None, dtype=np.float64) -> np.ndarray:
     """Interpolate vertex values over the picture with the course's incremental scanline.
 
     Parameters
@@ -156,6 +156,9 @@ def scanline_interpolate(fragments: Fragments, values, *, dtype=np.float64) -> n
         coverage and the drawn triangles are used).
     values : array_like, shape (n_points, C), or a sequence of one such array per surface
         Vertex values, e.g. ``shade(scene, "gouraud").point_data["gouraud_rgb"]``.
+    back_values : same form as ``values``, or None, keyword-only
+        Values for triangles that are clockwise on screen (back faces), e.g. the
+        colours lit with flipped normals; ``None`` uses ``values`` everywhere.
     dtype : {numpy.float64, numpy.float32}, keyword-only
         Working precision of every incremental step.
 
@@ -183,6 +186,11 @@ def scanline_interpolate(fragments: Fragments, values, *, dtype=np.float64) -> n
     screen = fragments.screen
     width, height = fragments.size
     corners = corner_values(fragments, values)
+    if back_values is not None:
+        X, Y = screen.window_x[screen.triangles], screen.window_y[screen.triangles]
+        area = (X[:, 1] - X[:, 0]) * (Y[:, 2] - Y[:, 0]) - (Y[:, 1] - Y[:, 0]) * (X[:, 2] - X[:, 0])
+        back = area < 0
+        corners[back] = corner_values(fragments, back_values)[back]
     scale = float(screen.subpixel)
     # Snapped window coordinates, so the walk sees the triangles the rasterizer drew.
     x = (screen.window_x[screen.triangles] / scale).astype(dtype)

@@ -35,10 +35,11 @@ from shadekit.lighting import Illumination, illuminate, view_vectors
 from shadekit.plan import plan as make_plan
 from shadekit.raster import Fragments, rasterize
 from shadekit.raster import illumination as compiled
+from shadekit.raster.scanline import scanline_interpolate
 from shadekit.scene import Scene
 from shadekit.shading.surface import sample_points
 
-__all__ = ["Frame", "render", "MODELS"]
+__all__ = ["Frame", "render", "shade_fragments", "MODELS"]
 
 #: Shading models :func:`render` knows.
 MODELS = ("flat", "gouraud", "phong")
@@ -168,7 +169,8 @@ def _phong_terms(scene: Scene, index: int, faces, position_weights, normal_weigh
                                        *compiled.pack_material(surface.material, scene.ambient, terms))
 
 
-def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = True) -> Frame:
+def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = True,
+           scanline: bool = False) -> Frame:
     """Shade every pixel of ``scene`` with the flat, Gouraud or Phong model.
 
     Parameters
@@ -181,6 +183,10 @@ def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = Tr
         Interpolate with OpenGL's perspective-correct barycentrics (default), or
         linearly in screen space as the course's scanline does (Gouraud colours and
         Phong normals; world positions are always perspective-correct).
+    scanline : bool, keyword-only
+        Gouraud only: interpolate the vertex colours with the course's incremental
+        scanline (:mod:`shadekit.raster.scanline`, screen-linear, ``I' = I + C``)
+        instead of evaluating barycentrics.
 
     Returns
     -------
@@ -202,9 +208,31 @@ def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = Tr
     as_choice(model, "model", MODELS)
     if not isinstance(perspective_correct, bool):
         raise TypeError(f"perspective_correct must be a bool, got {perspective_correct!r}")
+    if not isinstance(scanline, bool):
+        raise TypeError(f"scanline must be a bool, got {scanline!r}")
+    if scanline and model != "gouraud":
+        raise ValueError(f"scanline=True interpolates vertex colours and needs model='gouraud', got model={model!r}")
     fragments = rasterize(scene, perspective_correct=True)
+    if scanline:
+        return _scanline_gouraud(scene, fragments)
     screen_linear = None if perspective_correct else rasterize(scene, perspective_correct=False).barycentric
     return shade_fragments(scene, fragments, model, screen_barycentric=screen_linear)
+
+
+def _scanline_gouraud(scene: Scene, fragments: Fragments) -> Frame:
+    """Gouraud with the course's incremental scanline: the three terms as 9 channels."""
+    plan = make_plan(scene)
+    front, back = [], []
+    for index in range(len(scene.surfaces)):
+        terms = plan.surfaces[index].terms
+        for side, flipped in ((front, False), (back, True)):
+            lit = _sample_terms(scene, index, "gouraud", terms, flipped=flipped)
+            side.append(np.hstack([lit.ambient, lit.diffuse, lit.specular]))
+    walked = scanline_interpolate(fragments, front, back_values=back)
+    ambient, diffuse, specular = walked[..., 0:3], walked[..., 3:6], walked[..., 6:9]
+    rgb = ambient + diffuse + specular
+    rgb[~fragments.coverage] = scene.background
+    return Frame(model="gouraud", rgb=rgb, ambient=ambient, diffuse=diffuse, specular=specular, fragments=fragments)
 
 
 def shade_fragments(scene: Scene, fragments: Fragments, model: str, *, screen_barycentric=None) -> Frame:

@@ -1,0 +1,70 @@
+"""render(scene, "phong") against VTK's own Phong pixels."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import pyvista as pv
+
+from shadekit.scene import Camera, Material, PointLight, Scene, Surface
+from shadekit.scenes import mesh_scene
+from shadekit.shading.fragment import render
+from shadekit.vtkref import vtk_render
+
+from conftest import interior, mesh_path
+
+
+def sphere_over_plane(size=(240, 180)) -> Scene:
+    """A coarse sphere over a coarse plane, one attenuated point light, a perspective eye, a highlight."""
+    sphere = pv.Sphere(radius=1.0, theta_resolution=12, phi_resolution=8)
+    plane = pv.Plane(center=(0, 0, -1.0), i_size=7, j_size=7, i_resolution=3, j_resolution=3)
+    light = PointLight(position=(-1.5, 1.0, 2.5), attenuation=(1.0, 0.05, 0.0), clamp=False)
+    camera = Camera(position=(0.0, -7.0, 3.8), focal_point=(0.0, 0.0, -0.4), view_up=(0, 0, 1), view_angle=35)
+    return Scene([Surface(sphere, Material(color=(0.85, 0.35, 0.25), ka=0.1, kd=0.6, ks=0.3, shininess=30)),
+                  Surface(plane, Material(color=(0.55, 0.6, 0.7), ka=0.1, kd=0.5, ks=0.4, shininess=60))],
+                 [light], camera, size=size)
+
+
+def agreement(scene: Scene) -> dict:
+    """Share of interior pixels within 1 grey level (interior: covered, 4-neighbours on the same surface)."""
+    frame = render(scene, "phong")
+    ours, theirs = frame.to_uint8(), vtk_render(scene, "phong")
+    surface = frame.surface_id
+    same = np.ones_like(frame.coverage)
+    same[1:] &= surface[1:] == surface[:-1]
+    same[:-1] &= surface[:-1] == surface[1:]
+    same[:, 1:] &= surface[:, 1:] == surface[:, :-1]
+    same[:, :-1] &= surface[:, :-1] == surface[:, 1:]
+    vtk_covered = np.any(theirs != np.rint(np.multiply(scene.background, 255)).astype(np.uint8), axis=-1)
+    mask = interior(frame.coverage & vtk_covered) & same
+    difference = np.abs(ours.astype(int) - theirs.astype(int)).max(axis=-1)[mask]
+    return {"pixels": int(mask.sum()), "within_1": float(np.mean(difference <= 1)), "max": int(difference.max()),
+            "highlight": float(frame.specular[frame.coverage].max()), "peak": float(frame.rgb[frame.coverage].max())}
+
+
+def test_phong_matches_vtk_on_sphere_over_plane():
+    result = agreement(sphere_over_plane())
+    assert result["pixels"] > 10000
+    assert result["highlight"] > 0.1 and result["peak"] < 1  # a highlight, unsaturated
+    assert result["within_1"] >= 0.999, result  # measured: 1.0, max 1
+
+
+def test_phong_matches_vtk_on_the_bunny():
+    scene = mesh_scene(pv.read(mesh_path("stanford-bunny")), size=(240, 240))
+    result = agreement(scene)
+    assert result["pixels"] > 5000
+    assert result["highlight"] > 0.05 and result["peak"] < 1
+    assert result["within_1"] >= 0.999, result  # measured: 1.0, max 1
+
+
+def test_back_faces_are_lit_like_vtk():
+    """The underside of a plane seen from below: VTK flips the normal, so do we."""
+    plane = pv.Plane(i_size=4, j_size=4, i_resolution=4, j_resolution=4)
+    scene = Scene([Surface(plane, Material(ka=0.1, kd=0.6, ks=0.3, shininess=20))],
+                  [PointLight((0.5, 0.3, -2.0), attenuation=(1, 0.1, 0), clamp=False)],
+                  Camera((0.3, -0.5, -4.0), view_up=(0, 1, 0)), size=(120, 90))
+    frame = render(scene, "phong")
+    assert not frame.fragments.front_facing[frame.coverage].any()
+    result = agreement(scene)
+    assert result["within_1"] >= 0.999, result
+    assert frame.diffuse[frame.coverage].min() > 0  # lit, not black
