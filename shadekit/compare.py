@@ -14,11 +14,12 @@ import numpy as np
 from shadekit import fields
 from shadekit.plan import plan as make_plan
 from shadekit.plots.images import difference_heatmap, image_panels
-from shadekit.scene import DirectionalLight, PointLight, Scene
+from shadekit.scene import DirectionalLight, Material, PointLight, Scene, Surface
 from shadekit.shading import shade
 from shadekit.vtkref import render_fields, vtk_coverage, vtk_render
 
-__all__ = ["Comparison", "compare", "difference_stats", "interior_mask", "scene_description"]
+__all__ = ["Comparison", "compare", "coincident_flat_scene", "difference_stats", "flat_agreement", "interior_mask",
+           "scene_description"]
 
 VTK_GOURAUD_NOTE = ("VTK's 'Gouraud' lights each fragment (= its Phong).\n"
                     "True Gouraud interpolates vertex colours:\n"
@@ -31,7 +32,7 @@ def interior_mask(coverage: np.ndarray) -> np.ndarray:
     Examples
     --------
     >>> c = np.zeros((5, 5), bool); c[1:4, 1:4] = True
-    >>> interior_mask(c).sum()
+    >>> int(interior_mask(c).sum())
     1
     """
     c = np.asarray(coverage, bool)
@@ -79,6 +80,25 @@ def scene_description(scene: Scene) -> dict:
                                    ("color", "ka", "kd", "ks", "shininess", "specular_color", "specular")},
                       "preparation": s.prepared.report.as_dict()} for s in scene.surfaces],
     }
+
+
+def coincident_flat_scene(scene: Scene) -> Scene:
+    """The same geometry and camera with one directional light and no highlight.
+
+    There the course's flat model (L and V at the centroid) and VTK's flat (L and V
+    per fragment, face normal) compute the same colour, so they must agree.
+    """
+    surfaces = [Surface(s.mesh, Material(color=s.material.color, ka=s.material.ka, kd=s.material.kd, ks=0),
+                        normals=s.normals, weld=s.weld, feature_angle=s.feature_angle, name=s.name)
+                for s in scene.surfaces]
+    return Scene(surfaces, [DirectionalLight((0.4, -0.6, 1.0), color=(1.0, 0.9, 0.8))], scene.camera,
+                 ambient=(0.9, 1.0, 1.0), size=scene.size, background=scene.background)
+
+
+def flat_agreement(scene: Scene) -> dict:
+    """:func:`difference_stats` of shadekit's flat colours (drawn unlit) against VTK's flat."""
+    ours = render_fields(scene, shade(scene, "flat"), fields.FLAT_RGB)
+    return difference_stats(ours, vtk_render(scene, "flat"), interior_mask(vtk_coverage(scene)))
 
 
 @dataclass
@@ -146,6 +166,8 @@ def compare(scene: Scene) -> Comparison:
         "shadekit flat vs VTK flat": difference_stats(images["shadekit_flat"], images["vtk_flat"], interior),
         "shadekit Gouraud vs VTK Gouraud": difference_stats(images["shadekit_gouraud"], images["vtk_gouraud"], interior),
         "VTK Gouraud vs VTK Phong": difference_stats(images["vtk_gouraud"], images["vtk_phong"], interior),
+        "shadekit flat vs VTK flat, directional light and ks = 0 (the models coincide)":
+            flat_agreement(coincident_flat_scene(scene)),
     }
     notes = [VTK_GOURAUD_NOTE.replace("\n", " ")]
     if any(isinstance(l, PointLight) for l in scene.lights) or any(any(s.material.ks) for s in scene.surfaces):

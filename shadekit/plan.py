@@ -14,8 +14,8 @@ from shadekit.scene import DirectionalLight, PointLight, Scene
 
 __all__ = ["Decision", "SurfacePlan", "Plan", "plan", "TERMS"]
 
-#: The local model's terms, in the order they are reported.
-TERMS = ("ambient", "diffuse", "specular", "attenuation", "constant_halfway")
+#: The local model's terms and the passes, in the order they are reported.
+TERMS = ("ambient", "diffuse", "specular", "attenuation", "constant_halfway", "transparency", "refraction")
 
 
 @dataclass(frozen=True)
@@ -121,6 +121,18 @@ def _surface_plan(name, material, scene: Scene) -> SurfacePlan:
     else:
         decisions["constant_halfway"] = Decision(
             False, "H varies: a point light or a perspective viewer (V per point)")
+    if material.transparent:
+        model = (f"Kay's model, kt from {material.kt_min:g} to {material.kt_max:g}, m = {material.kay_exponent:g}"
+                 if material.kay else f"linear, kt = {material.kt:g}")
+        decisions["transparency"] = Decision(True, f"the material transmits light ({model})")
+    else:
+        decisions["transparency"] = Decision(False, "opaque material (kt = 0)")
+    if material.refracts:
+        decisions["refraction"] = Decision(True, f"transparent with refractive index {material.refractive_index:g}")
+    elif material.transparent:
+        decisions["refraction"] = Decision(False, "refractive index 1: light passes straight through")
+    else:
+        decisions["refraction"] = Decision(False, "opaque material")
     return SurfacePlan(name, decisions)
 
 

@@ -40,6 +40,17 @@ class Material:
         Colour of the highlight (white for plastics).
     specular : {"phong", "blinn"}
         ``(R·V)^n`` with ``R = 2N(N·L) - L``, or ``(N·H)^n`` with ``H = (L+V)/|L+V|``.
+    kt : float
+        Transmission in [0, 1] of the course's linear transparency
+        ``I = (1 - kt) I1 + kt I2``: 0 is opaque, 1 perfectly transparent.
+    kt_min, kt_max : float or None
+        Both given switches to Kay's model ``kt = kt_min + (kt_max - kt_min)(1 - (1 - |Nz|)^m)``
+        (``Nz`` of the unit normal in view space): ``kt_max`` where the surface faces the
+        viewer, ``kt_min`` at its silhouette, where the material is seen thickest.
+    kay_exponent : float or None
+        m of Kay's model, > 0; 2 when Kay's model is on and this is not given.
+    refractive_index : float
+        n of the material (> 0); 1 means no refraction.
 
     Examples
     --------
@@ -55,6 +66,11 @@ class Material:
     shininess: float = 20.0
     specular_color: tuple[float, float, float] = (1.0, 1.0, 1.0)
     specular: Literal["phong", "blinn"] = "phong"
+    kt: float = 0.0
+    kt_min: float | None = None
+    kt_max: float | None = None
+    kay_exponent: float | None = None
+    refractive_index: float = 1.0
 
     def __post_init__(self):
         set_ = object.__setattr__
@@ -65,6 +81,41 @@ class Material:
         set_(self, "shininess", as_scalar(self.shininess, "shininess", minimum=0.0))
         set_(self, "specular_color", as_vector3(self.specular_color, "specular_color", nonnegative=True))
         as_choice(self.specular, "specular", ("phong", "blinn"))
+        set_(self, "kt", as_scalar(self.kt, "kt", minimum=0.0))
+        if self.kt > 1:
+            raise ValueError(f"kt must be in [0, 1], got {self.kt!r}")
+        if (self.kt_min is None) != (self.kt_max is None):
+            raise ValueError(f"kt_min and kt_max must be given together for Kay's model, got kt_min={self.kt_min!r}, "
+                             f"kt_max={self.kt_max!r}")
+        for name in ("kt_min", "kt_max"):
+            value = getattr(self, name)
+            if value is not None:
+                value = as_scalar(value, name, minimum=0.0)
+                if value > 1:
+                    raise ValueError(f"{name} must be in [0, 1], got {value!r}")
+                set_(self, name, value)
+        if self.kay_exponent is not None:
+            if self.kt_min is None:
+                raise ValueError("kay_exponent needs kt_min and kt_max (Kay's model)")
+            set_(self, "kay_exponent", as_scalar(self.kay_exponent, "kay_exponent", minimum=0.0, exclusive=True))
+        elif self.kt_min is not None:
+            set_(self, "kay_exponent", 2.0)
+        set_(self, "refractive_index", as_scalar(self.refractive_index, "refractive_index", minimum=0.0, exclusive=True))
+
+    @property
+    def kay(self) -> bool:
+        """True when Kay's normal-dependent transmission is on (kt_min and kt_max given)."""
+        return self.kt_min is not None
+
+    @property
+    def transparent(self) -> bool:
+        """True when some light passes through: kt > 0, or Kay's model with kt_max > 0."""
+        return (self.kt_max or 0.0) > 0 if self.kay else self.kt > 0
+
+    @property
+    def refracts(self) -> bool:
+        """True when the material is transparent and bends light (refractive index other than 1)."""
+        return self.transparent and self.refractive_index != 1.0
 
     @property
     def ka_rgb(self) -> tuple[float, float, float]:

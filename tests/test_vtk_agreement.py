@@ -9,36 +9,22 @@ import pytest
 import pyvista as pv
 
 from shadekit import fields
-from shadekit.compare import difference_stats, interior_mask
+from shadekit.compare import coincident_flat_scene, difference_stats, flat_agreement, interior_mask
 from shadekit.scene import Camera, DirectionalLight, Material, PointLight, Scene, Surface
 from shadekit.scenes import default_scene, mesh_scene
 from shadekit.shading import shade
 from shadekit.vtkref import VTKFidelityWarning, render_fields, vtk_coverage, vtk_render
 
 
-def directional_without_specular(scene: Scene) -> Scene:
-    """Same geometry and camera, one directional light, ks = 0: flat models coincide."""
-    surfaces = [Surface(s.mesh, Material(color=s.material.color, ka=s.material.ka, kd=s.material.kd, ks=0),
-                        weld=s.weld, feature_angle=s.feature_angle, name=s.name) for s in scene.surfaces]
-    return Scene(surfaces, [DirectionalLight((0.4, -0.6, 1.0), color=(1.0, 0.9, 0.8))], scene.camera,
-                 ambient=(0.9, 1.0, 1.0), size=scene.size)
-
-
-def flat_agreement(scene: Scene) -> dict:
-    ours = render_fields(scene, shade(scene, "flat"), fields.FLAT_RGB)
-    theirs = vtk_render(scene, "flat")
-    return difference_stats(ours, theirs, interior_mask(vtk_coverage(scene)))
-
-
 def test_flat_agrees_with_vtk_flat_on_the_default_scene():
-    stats = flat_agreement(directional_without_specular(default_scene((240, 180))))
+    stats = flat_agreement(coincident_flat_scene(default_scene((240, 180))))
     print("default scene, flat vs VTK flat:", stats)
     assert stats["pixels"] > 10000
     assert stats["within_1"] >= 0.999
 
 
 def test_flat_agrees_with_vtk_flat_on_the_bunny(bunny):
-    stats = flat_agreement(directional_without_specular(mesh_scene(bunny, size=(240, 240))))
+    stats = flat_agreement(coincident_flat_scene(mesh_scene(bunny, size=(240, 240))))
     print("bunny, flat vs VTK flat:", stats)
     assert stats["pixels"] > 10000
     assert stats["within_1"] >= 0.999

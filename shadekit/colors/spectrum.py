@@ -76,10 +76,12 @@ _ANGLE_SLACK = 1e-9
 
 def _import_colour():
     """Import colour-science without its "SciPy is not installed" usage warning."""
+    print_options = np.get_printoptions()  # colour-science switches numpy to legacy printing on import
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message=r'.*"SciPy" related API features')
         import colour  # noqa: PLC0415
         import colour.colorimetry  # noqa: PLC0415
+    np.set_printoptions(**print_options)
     return colour
 
 

@@ -162,3 +162,36 @@ def illuminate_samples(points, normals, view, view_from_eye, kind, vector, radia
                 for c in range(3):
                     specular[s, c] += weight * (radiance[li, c] * ks[c])
     return ambient, diffuse, specular
+
+
+@kernel(parallel=True)
+def fragment_geometry(faces, position_weights, normal_weights, front, triangles, points, vertex_normals):
+    """World positions and two-sided unit normals of fragments, from their faces' vertices.
+
+    Parameters
+    ----------
+    faces : (k,) int64, each fragment's face (a row of ``triangles``)
+    position_weights, normal_weights : (k, 3) float64, barycentrics for positions / normals
+    front : (k,) bool, front-facing on screen; back-facing fragments get the normal negated
+    triangles : (m, 3) int64; points, vertex_normals : (n, 3) float64
+
+    Returns
+    -------
+    positions, normals : (k, 3) float64; normals are unit, or 0 where the
+    interpolated normal vanished (then only ambient light reaches the fragment).
+    """
+    k = faces.shape[0]
+    positions = np.empty((k, 3))
+    normals = np.empty((k, 3))
+    for s in prange(k):
+        a, b, c = triangles[faces[s], 0], triangles[faces[s], 1], triangles[faces[s], 2]
+        pa, pb, pc = position_weights[s, 0], position_weights[s, 1], position_weights[s, 2]
+        na, nb, nc = normal_weights[s, 0], normal_weights[s, 1], normal_weights[s, 2]
+        for d in range(3):
+            positions[s, d] = pa * points[a, d] + pb * points[b, d] + pc * points[c, d]
+            normals[s, d] = na * vertex_normals[a, d] + nb * vertex_normals[b, d] + nc * vertex_normals[c, d]
+        length = math.sqrt(normals[s, 0] ** 2 + normals[s, 1] ** 2 + normals[s, 2] ** 2)
+        scale = (1.0 / length if front[s] else -1.0 / length) if (length > 0.0 and math.isfinite(length)) else 0.0
+        for d in range(3):
+            normals[s, d] *= scale
+    return positions, normals

@@ -146,6 +146,63 @@ def clip_triangles(clip, triangles, candidates, planes, n_vertices):
     return new_clip[:n_new], sub_triangles[:n_sub], sub_source[:n_sub], sub_barycentric[:n_sub]
 
 
+@kernel(parallel=True)
+def snap_vertices(clip, planes, width, height, limit):
+    """Outcodes, snapped window coordinates, NDC depth and 1 / w of every vertex.
+
+    Parameters
+    ----------
+    clip : (n, 4) float64
+    planes : (p, 4) float64, inside is ``planes @ clip >= 0``
+    width, height : int, viewport in pixels
+    limit : float, window coordinates are clamped to +-limit pixels (only vertices of
+        triangles that clipping replaces or drops can reach it)
+
+    Returns
+    -------
+    outcode : (n,) int64, bit p set when the vertex is outside plane p
+    X, Y : (n,) int64, window coordinates in 1 / SUBPIXEL pixel (y up)
+    z : (n,) float64, NDC depth
+    inv_w : (n,) float64
+    """
+    n = clip.shape[0]
+    outcode = np.zeros(n, np.int64)
+    X = np.zeros(n, np.int64)
+    Y = np.zeros(n, np.int64)
+    z = np.zeros(n)
+    inv_w = np.zeros(n)
+    for v in prange(n):
+        code = 0
+        for p in range(planes.shape[0]):
+            if _plane_distance(planes[p], clip[v]) < 0:
+                code |= 1 << p
+        outcode[v] = code
+        w = clip[v, 3]
+        if w > 0:  # vertices with w <= 0 are only used by triangles clipping replaces
+            x_window = min(max((clip[v, 0] / w + 1.0) * (width / 2.0), -limit), limit)
+            y_window = min(max((clip[v, 1] / w + 1.0) * (height / 2.0), -limit), limit)
+            X[v] = np.int64(np.rint(x_window * SUBPIXEL))
+            Y[v] = np.int64(np.rint(y_window * SUBPIXEL))
+            z[v] = clip[v, 2] / w
+            inv_w[v] = 1.0 / w
+    return outcode, X, Y, z, inv_w
+
+
+@kernel(parallel=True)
+def classify_triangles(triangles, outcode):
+    """0: every corner inside every plane; 1: all corners outside one plane (dropped); 2: to clip."""
+    result = np.empty(triangles.shape[0], np.int8)
+    for t in prange(triangles.shape[0]):
+        a, b, c = outcode[triangles[t, 0]], outcode[triangles[t, 1]], outcode[triangles[t, 2]]
+        if (a | b | c) == 0:
+            result[t] = 0
+        elif (a & b & c) != 0:
+            result[t] = 1
+        else:
+            result[t] = 2
+    return result
+
+
 @kernel()
 def bin_rows(X, Y, triangles, width, height, band_height):
     """Group triangles by the bands of ``band_height`` window rows whose centres they may cover.

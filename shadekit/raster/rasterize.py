@@ -92,32 +92,30 @@ def _screen_triangles(scene: Scene) -> ScreenTriangles:
     points, triangles, face_offsets, point_offsets = _scene_arrays(scene)
     clip = project(scene, points)
     planes = _planes(width, height)
-    inside = clip @ planes.T >= 0  # (n, planes)
-    corner_inside = inside[triangles]  # (m, 3, planes)
-    all_in = corner_inside.all(axis=(1, 2))
-    outside_one_plane = (~corner_inside).all(axis=1).any(axis=1)
-    crossing = np.flatnonzero(~all_in & ~outside_one_plane)
-    kept = np.flatnonzero(all_in)
-    new_clip, sub_triangles, sub_source, sub_barycentric = kernels.clip_triangles(
-        clip, triangles, crossing.astype(np.int64), planes, len(points))
-    clip = np.concatenate([clip, new_clip])
-    draw = np.concatenate([triangles[kept], sub_triangles])
-    source = np.concatenate([kept, sub_source])
-    clip_slot = np.concatenate([np.full(len(kept), -1, np.int64), np.arange(len(sub_source), dtype=np.int64)])
-    if len(sub_source):
-        order = np.argsort(source, kind="stable")  # draw in face order, like OpenGL
-        draw, source, clip_slot = draw[order], source[order], clip_slot[order]
-    w = clip[:, 3]
-    valid = w > 0  # vertices only used by clipped-away triangles may have w <= 0
-    safe_w = np.where(valid, w, 1.0)
-    ndc = clip[:, :3] / safe_w[:, None]
-    window = np.stack([(ndc[:, 0] + 1.0) * (width / 2.0), (ndc[:, 1] + 1.0) * (height / 2.0)], axis=1)
-    limit = 4.0 * GUARD_PIXELS  # values beyond it are only ever used by dropped triangles
-    fixed = np.rint(np.clip(np.where(valid[:, None], window, 0.0), -limit, limit) * kernels.SUBPIXEL).astype(np.int64)
+    limit = 4.0 * GUARD_PIXELS
+    outcode, X, Y, z, inv_w = kernels.snap_vertices(clip, planes, width, height, limit)
+    kind = kernels.classify_triangles(triangles, outcode)
+    crossing = np.flatnonzero(kind == 2)
+    if not crossing.size and not kind.any():  # the common case: nothing to drop or clip
+        draw, source = triangles, np.arange(len(triangles), dtype=np.int64)
+        clip_slot = np.full(len(triangles), -1, np.int64)
+        sub_barycentric = np.zeros((0, 3, 3))
+    else:
+        kept = np.flatnonzero(kind == 0)
+        new_clip, sub_triangles, sub_source, sub_barycentric = kernels.clip_triangles(
+            clip, triangles, crossing, planes, len(points))
+        _, new_X, new_Y, new_z, new_inv_w = kernels.snap_vertices(new_clip, planes, width, height, limit)
+        X, Y = np.concatenate([X, new_X]), np.concatenate([Y, new_Y])
+        z, inv_w = np.concatenate([z, new_z]), np.concatenate([inv_w, new_inv_w])
+        draw = np.concatenate([triangles[kept], sub_triangles])
+        source = np.concatenate([kept, sub_source])
+        clip_slot = np.concatenate([np.full(len(kept), -1, np.int64), np.arange(len(sub_source), dtype=np.int64)])
+        if len(sub_source):
+            order = np.argsort(source, kind="stable")  # draw in face order, like OpenGL
+            draw, source, clip_slot = draw[order], source[order], clip_slot[order]
     return ScreenTriangles(
-        window_x=np.ascontiguousarray(fixed[:, 0]), window_y=np.ascontiguousarray(fixed[:, 1]),
-        depth=np.where(valid, ndc[:, 2], 0.0), inv_w=np.where(valid, 1.0 / safe_w, 0.0),
-        triangles=np.ascontiguousarray(draw, dtype=np.int64), source_face=source.astype(np.int64),
+        window_x=X, window_y=Y, depth=z, inv_w=inv_w,
+        triangles=np.ascontiguousarray(draw, dtype=np.int64), source_face=source.astype(np.int64, copy=False),
         clip_slot=clip_slot, clip_barycentric=np.ascontiguousarray(sub_barycentric),
         face_offsets=face_offsets, point_offsets=point_offsets, faces=triangles, subpixel=kernels.SUBPIXEL,
     )

@@ -30,7 +30,6 @@ import pyvista as pv
 
 from shadekit import fields
 from shadekit._validate import as_choice
-from shadekit.geometry.normals import normalize
 from shadekit.lighting import Illumination, illuminate, view_vectors
 from shadekit.plan import plan as make_plan
 from shadekit.raster import Fragments, rasterize
@@ -154,13 +153,11 @@ def _interpolate(values: np.ndarray, corners: np.ndarray, weights: np.ndarray) -
 
 def _phong_terms(scene: Scene, index: int, faces, position_weights, normal_weights, front,
                  terms) -> tuple[np.ndarray, ...]:
-    """The model at fragments: interpolated, renormalised, two-sided normals, world positions."""
+    """The model at fragments: world positions, interpolated, renormalised, two-sided normals."""
     surface = scene.surfaces[index]
     prepared = surface.prepared
-    corners = prepared.triangles[faces]
-    positions = _interpolate(prepared.points, corners, position_weights)
-    normals, _ = normalize(_interpolate(prepared.vertex_normals, corners, normal_weights))
-    normals[~front] *= -1.0
+    positions, normals = compiled.fragment_geometry(faces, position_weights, normal_weights, front,
+                                                    prepared.triangles, prepared.points, prepared.vertex_normals)
     camera = scene.camera
     # As view_vectors (and shade()): V = normalize(eye - P), or constant for a parallel camera.
     view = -np.asarray(camera.direction, float) if camera.parallel else np.asarray(camera.position, float)
