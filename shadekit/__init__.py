@@ -14,6 +14,8 @@ from shadekit.plan import Plan, plan  # noqa: E402
 from shadekit.scene import Camera, DirectionalLight, Material, PointLight, Scene, Surface  # noqa: E402
 from shadekit.scenes import default_scene, mesh_scene  # noqa: E402
 from shadekit.shading import shade  # noqa: E402
+from shadekit.raster import Fragments, rasterize  # noqa: E402
+from shadekit.shading.fragment import Frame, render  # noqa: E402
 from shadekit.vtkref import VTKFidelityWarning, vtk_render  # noqa: E402
 from shadekit.compare import compare  # noqa: E402
 from shadekit import accessor as _accessor  # noqa: E402,F401  (registers mesh.shadekit)
@@ -21,7 +23,7 @@ from shadekit import accessor as _accessor  # noqa: E402,F401  (registers mesh.s
 __version__ = "0.1.0"
 
 __all__ = [
-    "Camera", "DirectionalLight", "Illumination", "Material", "Plan", "PointLight", "PreparationReport",
+    "Camera", "DirectionalLight", "Fragments", "Frame", "Illumination", "Material", "Plan", "PointLight", "PreparationReport",
     "PreparedMesh", "Scene", "Surface", "VTKFidelityWarning", "compare", "default_scene", "fields",
-    "illuminate", "mesh_scene", "plan", "prepare_mesh", "shade", "vtk_render",
+    "illuminate", "mesh_scene", "plan", "prepare_mesh", "rasterize", "render", "shade", "vtk_render",
 ]

@@ -1,8 +1,11 @@
 """Side by side: VTK's flat / "Gouraud" / Phong beside shadekit's own shading.
 
-The shadekit panels are shadekit's numbers drawn with VTK's lighting off: flat cell
-colours as they are, Gouraud vertex colours interpolated by the rasteriser (true
-Gouraud, which VTK's "Gouraud" setting is not: it lights per fragment).
+shadekit's flat and Gouraud panels are its per-face and per-vertex fields drawn with
+VTK's lighting off: flat cell colours as they are, Gouraud vertex colours
+interpolated by the rasteriser (true Gouraud, which VTK's "Gouraud" setting is not:
+it lights per fragment). shadekit's Phong panel is its own rasterizer and
+per-fragment lighting (:func:`shadekit.shading.fragment.render`). Under each pair,
+the signed difference shadekit minus VTK.
 """
 
 from __future__ import annotations
@@ -13,9 +16,10 @@ import numpy as np
 
 from shadekit import fields
 from shadekit.plan import plan as make_plan
-from shadekit.plots.images import difference_heatmap, image_panels
+from shadekit.plots.images import image_panels, signed_difference
 from shadekit.scene import DirectionalLight, Material, PointLight, Scene, Surface
 from shadekit.shading import shade
+from shadekit.shading.fragment import render
 from shadekit.vtkref import render_fields, vtk_coverage, vtk_render
 
 __all__ = ["Comparison", "compare", "coincident_flat_scene", "difference_stats", "flat_agreement", "interior_mask",
@@ -23,7 +27,8 @@ __all__ = ["Comparison", "compare", "coincident_flat_scene", "difference_stats",
 
 VTK_GOURAUD_NOTE = ("VTK's 'Gouraud' lights each fragment (= its Phong).\n"
                     "True Gouraud interpolates vertex colours:\n"
-                    "highlights inside a facet are lost.")
+                    "highlights inside a facet are lost (blue).\n"
+                    "Difference maps: full colour at 16 grey levels.")
 
 
 def interior_mask(coverage: np.ndarray) -> np.ndarray:
@@ -101,6 +106,11 @@ def flat_agreement(scene: Scene) -> dict:
     return difference_stats(ours, vtk_render(scene, "flat"), interior_mask(vtk_coverage(scene)))
 
 
+#: The difference record behind each shadekit panel.
+PAIRS = {"flat": "shadekit flat vs VTK flat", "gouraud": "shadekit Gouraud vs VTK Gouraud",
+         "phong": "shadekit Phong vs VTK Phong"}
+
+
 @dataclass
 class Comparison:
     """Panel images (H, W, 3) uint8, their differences, and the plan."""
@@ -113,21 +123,18 @@ class Comparison:
     notes: list[str] = field(default_factory=list)
 
     def figure(self, *, off_screen: bool = True):
-        """A pyvista plotter with the panels side by side (2 rows x 3), titled."""
+        """A pyvista plotter, 3 x 3 panels: VTK's row, shadekit's row, their signed differences."""
         interior = interior_mask(self.coverage)
-        flat_d = self.differences["shadekit flat vs VTK flat"]
-        gouraud_d = self.differences["shadekit Gouraud vs VTK Gouraud"]
-        panels = [
-            ("VTK flat", self.images["vtk_flat"]),
-            ("VTK 'Gouraud' (per fragment!)", self.images["vtk_gouraud"]),
-            ("VTK Phong", self.images["vtk_phong"]),
-            (f"shadekit flat\nvs VTK: max {flat_d['max']}, mean {flat_d['mean']:.2f}", self.images["shadekit_flat"]),
-            (f"shadekit Gouraud (true)\nvs VTK: max {gouraud_d['max']}, mean {gouraud_d['mean']:.2f}",
-             self.images["shadekit_gouraud"]),
-            ("difference: shadekit Gouraud\nminus VTK 'Gouraud' (yellow = 16+)",
-             difference_heatmap(self.images["shadekit_gouraud"], self.images["vtk_gouraud"], mask=interior)),
-        ]
-        return image_panels(panels, columns=3, footer=VTK_GOURAUD_NOTE, footer_panel=1, off_screen=off_screen)
+        panels = [("VTK flat", self.images["vtk_flat"]), ("VTK 'Gouraud' (per fragment!)", self.images["vtk_gouraud"]),
+                  ("VTK Phong", self.images["vtk_phong"])]
+        rows = []
+        for model, label in (("flat", "flat"), ("gouraud", "Gouraud (true)"), ("phong", "Phong")):
+            stats = self.differences[PAIRS[model]]
+            panels.append((f"shadekit {label}", self.images[f"shadekit_{model}"]))
+            rows.append((f"minus VTK: max {stats['max']}, mean {stats['mean']:.2f}\n"
+                         "red brighter, blue darker",
+                         signed_difference(self.images[f"shadekit_{model}"], self.images[f"vtk_{model}"], mask=interior)))
+        return image_panels(panels + rows, columns=3, footer=VTK_GOURAUD_NOTE, footer_panel=1, off_screen=off_screen)
 
     def as_dict(self) -> dict:
         return {"scene": scene_description(self.scene), "plan": self.plan, "differences": self.differences,
@@ -160,11 +167,16 @@ def compare(scene: Scene) -> Comparison:
     current_plan = make_plan(scene)
     images["shadekit_flat"] = render_fields(scene, shade(scene, "flat", plan=current_plan), fields.FLAT_RGB)
     images["shadekit_gouraud"] = render_fields(scene, shade(scene, "gouraud", plan=current_plan), fields.GOURAUD_RGB)
+    images["shadekit_phong"] = render(scene, "phong").to_uint8()
+    own_gouraud = render(scene, "gouraud").to_uint8()
     coverage = vtk_coverage(scene)
     interior = interior_mask(coverage)
     differences = {
-        "shadekit flat vs VTK flat": difference_stats(images["shadekit_flat"], images["vtk_flat"], interior),
-        "shadekit Gouraud vs VTK Gouraud": difference_stats(images["shadekit_gouraud"], images["vtk_gouraud"], interior),
+        PAIRS["flat"]: difference_stats(images["shadekit_flat"], images["vtk_flat"], interior),
+        PAIRS["gouraud"]: difference_stats(images["shadekit_gouraud"], images["vtk_gouraud"], interior),
+        PAIRS["phong"]: difference_stats(images["shadekit_phong"], images["vtk_phong"], interior),
+        "shadekit's rasterizer Gouraud vs shadekit Gouraud fields drawn by VTK":
+            difference_stats(own_gouraud, images["shadekit_gouraud"], interior),
         "VTK Gouraud vs VTK Phong": difference_stats(images["vtk_gouraud"], images["vtk_phong"], interior),
         "shadekit flat vs VTK flat, directional light and ks = 0 (the models coincide)":
             flat_agreement(coincident_flat_scene(scene)),

@@ -32,6 +32,22 @@ def test_flat_pixels_are_shades_face_colours(scene):
     assert np.array_equal(frame.rgb[~covered], np.broadcast_to(scene.background, frame.rgb[~covered].shape))
 
 
+def test_flat_back_faces_are_shades_flipped_face_colours():
+    """A plane seen from below: every pixel is a back face, lit as shade() lights it (normal flipped)."""
+    plane = pv.Plane(i_size=4, j_size=4, i_resolution=3, j_resolution=3)
+    scene = Scene([Surface(plane, Material(ka=0.1, kd=0.6, ks=0.3))],
+                  [PointLight((0.5, 0.3, -2.0), attenuation=(1, 0.1, 0), clamp=False)],
+                  Camera((0.3, -0.5, -4.0)), size=(80, 60))
+    frame = render(scene, "flat")
+    covered = frame.coverage
+    assert covered.sum() > 1000 and not frame.fragments.front_facing[covered].any()
+    colours = shade(scene, "flat").cell_data[fields.FLAT_RGB]
+    assert np.array_equal(frame.rgb[covered], colours[frame.face_id[covered]])
+    assert frame.diffuse[covered].min() > 0
+    gouraud = render(scene, "gouraud")
+    assert gouraud.diffuse[covered].min() > 0  # back-facing triangles use the flipped vertex colours
+
+
 def test_gouraud_pixels_are_perspective_correct_mixes_of_vertex_colours(scene):
     frame = render(scene, "gouraud")
     colours = _per_surface(shade(scene, "gouraud"), fields.GOURAUD_RGB)

@@ -70,7 +70,7 @@ def attenuation(distance, coefficients, *, clamp: bool = True) -> np.ndarray:
     c1, c2, c3 = np.asarray(coefficients, dtype=float)
     d = np.asarray(distance, dtype=float)
     denominator = c1 + c2 * d + c3 * d * d
-    with np.errstate(divide="ignore"):
+    with np.errstate(divide="ignore", over="ignore"):  # a zero or subnormal denominator gives inf
         fat = 1.0 / denominator
     return np.minimum(fat, 1.0) if clamp else fat
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
-__all__ = ["add_image", "difference_heatmap", "image_panels"]
+__all__ = ["add_image", "difference_heatmap", "signed_difference", "image_panels"]
 
 
 def add_image(plotter: pv.Plotter, image: np.ndarray, title: str | None = None, *, font_size: int = 9) -> None:
@@ -57,6 +57,33 @@ def difference_heatmap(a: np.ndarray, b: np.ndarray, *, scale: float = 16.0, mas
     out = (np.stack([red, green, np.zeros_like(t)], axis=-1) * 255).round().astype(np.uint8)
     if mask is not None:
         out[~np.asarray(mask)] = (10, 10, 40)
+    return out
+
+
+def signed_difference(ours: np.ndarray, reference: np.ndarray, *, scale: float = 16.0, mask=None) -> np.ndarray:
+    """``ours - reference`` as an image: red where ours is brighter, blue where darker.
+
+    The channel of largest magnitude decides each pixel; ``scale`` grey levels give full
+    intensity, 0 is black; pixels outside ``mask`` are dark grey.
+
+    Examples
+    --------
+    >>> a = np.zeros((1, 3, 3), np.uint8); b = a.copy(); a[0, 0] = 8; b[0, 1] = 16
+    >>> signed_difference(a, b)[0].tolist()
+    [[128, 0, 0], [0, 64, 255], [0, 0, 0]]
+    """
+    difference = ours.astype(int) - reference.astype(int)
+    index = np.abs(difference).argmax(axis=-1)
+    signed = np.take_along_axis(difference, index[..., None], axis=-1)[..., 0] / scale
+    t = np.clip(np.abs(signed), 0.0, 1.0)
+    out = np.zeros(ours.shape[:2] + (3,))
+    brighter, darker = signed > 0, signed < 0
+    out[brighter, 0] = t[brighter]
+    out[darker, 1] = 0.25 * t[darker]
+    out[darker, 2] = t[darker]
+    out = (out * 255).round().astype(np.uint8)
+    if mask is not None:
+        out[~np.asarray(mask)] = (40, 40, 40)
     return out
 
 

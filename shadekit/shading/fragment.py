@@ -16,9 +16,11 @@ where the local model is evaluated (PyTorch3D's layout):
 
 Back faces (clockwise on screen, OpenGL's ``!gl_FrontFacing``) are lit with the
 normal flipped, VTK's two-sided rule: without it the inside of an open mesh and the
-underside of a plane would be black, and VTK's pixels could not be matched. For
-flat and Gouraud shading the model is then evaluated a second time at the same
-sample points with the negated normals, for the surfaces that show back faces.
+underside of a plane would be black, and VTK's pixels could not be matched. Flat
+shading gets this from ``shade()`` itself (a face seen from behind at its centroid
+is lit with its normal flipped: for a planar face the same decision). Gouraud
+evaluates the vertices a second time with negated normals, for the surfaces that
+show back faces, and back-facing triangles interpolate those colours.
 """
 
 from __future__ import annotations
@@ -36,7 +38,7 @@ from shadekit.raster import Fragments, rasterize
 from shadekit.raster import illumination as compiled
 from shadekit.raster.scanline import scanline_interpolate
 from shadekit.scene import Scene
-from shadekit.shading.surface import sample_points
+from shadekit.shading.surface import sample_points, toward_viewer
 
 __all__ = ["Frame", "render", "shade_fragments", "MODELS"]
 
@@ -136,11 +138,19 @@ class Frame:
         return image
 
 
-def _sample_terms(scene: Scene, index: int, model: str, terms, *, flipped: bool) -> Illumination:
-    """shade()'s per-face or per-vertex terms (the same call), optionally with negated normals."""
+def _sample_terms(scene: Scene, index: int, model: str, terms, *, flipped: bool = False) -> Illumination:
+    """shade()'s per-face or per-vertex terms, by the same calls; optionally with negated normals.
+
+    Flat: faces seen from behind already have their normal flipped (``toward_viewer``,
+    shade()'s two-sided rule, which at a face centroid decides what ``gl_FrontFacing``
+    decides per fragment), so one evaluation serves both sides. Gouraud: vertices
+    have no facing, so back-facing triangles use a second evaluation (``flipped``).
+    """
     surface = scene.surfaces[index]
     points, normals = sample_points(surface, model)
     V = view_vectors(points, scene.camera)
+    if model == "flat":
+        normals = toward_viewer(normals, V)
     return illuminate(points, -normals if flipped else normals, V, scene.lights, surface.material,
                       scene.ambient, terms=terms)
 
@@ -276,9 +286,9 @@ def shade_fragments(scene: Scene, fragments: Fragments, model: str, *, screen_ba
             position_weights = fragments.barycentric.reshape(-1, 3)[pixels]
             values = _phong_terms(scene, index, faces, position_weights, weights, front, terms)
         else:
-            lit = _sample_terms(scene, index, model, terms, flipped=False)
-            sides = [(lit, front)]
-            if not front.all():
+            lit = _sample_terms(scene, index, model, terms)
+            sides = [(lit, front | (model == "flat"))]
+            if model == "gouraud" and not front.all():
                 sides.append((_sample_terms(scene, index, model, terms, flipped=True), ~front))
             values = [np.empty((pixels.size, 3)) for _ in range(3)]
             triangles = scene.surfaces[index].prepared.triangles
