@@ -18,6 +18,7 @@ from shadekit.raster import Fragments, rasterize  # noqa: E402
 from shadekit.shading.fragment import Frame, render  # noqa: E402
 from shadekit.vtkref import VTKFidelityWarning, vtk_render  # noqa: E402
 from shadekit.compare import compare  # noqa: E402
+from shadekit.shadows import pixel_shadows, shadow_volumes, vertex_shadow_mask  # noqa: E402
 from shadekit import accessor as _accessor  # noqa: E402,F401  (registers mesh.shadekit)
 
 __version__ = "0.1.0"
@@ -25,5 +26,6 @@ __version__ = "0.1.0"
 __all__ = [
     "Camera", "DirectionalLight", "Fragments", "Frame", "Illumination", "Material", "Plan", "PointLight", "PreparationReport",
     "PreparedMesh", "Scene", "Surface", "VTKFidelityWarning", "compare", "default_scene", "fields",
-    "illuminate", "mesh_scene", "plan", "prepare_mesh", "rasterize", "render", "shade", "vtk_render",
+    "illuminate", "mesh_scene", "plan", "prepare_mesh", "pixel_shadows", "rasterize", "render", "shade",
+    "shadow_volumes", "vertex_shadow_mask", "vtk_render",
 ]

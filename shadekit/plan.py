@@ -10,12 +10,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from shadekit.geometry.occlusion import can_cast_shadows
 from shadekit.scene import DirectionalLight, PointLight, Scene
 
 __all__ = ["Decision", "SurfacePlan", "Plan", "plan", "TERMS"]
 
 #: The local model's terms and the passes, in the order they are reported.
 TERMS = ("ambient", "diffuse", "specular", "attenuation", "constant_halfway", "transparency", "refraction")
+#: Passes decided for the whole scene.
+PASSES = ("shadows",)
 
 
 @dataclass(frozen=True)
@@ -54,25 +57,29 @@ class Plan:
 
     surfaces: tuple[SurfacePlan, ...]
     notes: tuple[str, ...] = field(default=())
+    passes: dict[str, Decision] = field(default_factory=dict)
 
     def runs(self, term: str) -> bool:
-        """True if ``term`` runs on any surface."""
+        """True if ``term`` runs on any surface, or the scene-level pass ``term`` runs."""
+        if term in PASSES:
+            return self.passes[term].runs
         if term not in TERMS:
-            raise ValueError(f"term must be one of {TERMS}, got {term!r}")
+            raise ValueError(f"term must be one of {TERMS + PASSES}, got {term!r}")
         return any(surface.decisions[term].runs for surface in self.surfaces)
 
     def as_dict(self) -> dict:
-        """JSON-ready form: ``{surface: {term: {"runs": bool, "reason": str}}}``."""
+        """JSON-ready form: ``{"surfaces": {surface: {term: {"runs", "reason"}}}, "passes": ..., "notes": ...}``."""
         return {
             "surfaces": {
                 s.name: {t: {"runs": d.runs, "reason": d.reason} for t, d in s.decisions.items()}
                 for s in self.surfaces
             },
+            "passes": {name: {"runs": d.runs, "reason": d.reason} for name, d in self.passes.items()},
             "notes": list(self.notes),
         }
 
     def __str__(self) -> str:
-        lines = []
+        lines = [f"scene {name:<13} {'runs' if d.runs else 'skipped':<8} {d.reason}" for name, d in self.passes.items()]
         for surface in self.surfaces:
             lines.append(f"surface {surface.name!r}:")
             for term, decision in surface.decisions.items():
@@ -165,7 +172,16 @@ def plan(scene: Scene) -> Plan:
     notes = []
     if scene.camera.parallel:
         notes.append("parallel camera: V is constant (viewer at infinity); VTK still uses eye - P")
-    return Plan(surfaces, tuple(notes))
+    return Plan(surfaces, tuple(notes), {"shadows": _shadow_decision(scene, surfaces)})
+
+
+def _shadow_decision(scene: Scene, surfaces) -> Decision:
+    if scene.shadows is False:
+        return Decision(False, "the scene does not ask for shadows (Scene(shadows=False))")
+    if not any(s.decisions["diffuse"].runs or s.decisions["specular"].runs for s in surfaces):
+        return Decision(False, "no diffuse or specular term runs, so nothing a shadow removes")
+    can_cast, reason = can_cast_shadows(scene)
+    return Decision(can_cast, f"{scene.shadows}: {reason}" if can_cast else reason)
 
 
 def _surface_names(scene: Scene) -> list[str]:

@@ -389,6 +389,12 @@ class Scene:
         Image width and height in pixels.
     background : array_like, shape (3,)
         Colour behind everything.
+    shadows : bool or {"zpass", "zfail", "raycast"}
+        Whether the picture should have shadows, and by which method: the course's
+        shadow volumes counted from the eye (``"zpass"``, with the number of volumes
+        containing the eye as the initial count; ``True`` means this), counted from
+        the point away from the eye (``"zfail"``), or exact shadow rays
+        (``"raycast"``). The planner still skips them where nothing can be shadowed.
 
     Examples
     --------
@@ -405,8 +411,13 @@ class Scene:
     ambient: tuple[float, float, float] = (1.0, 1.0, 1.0)
     size: tuple[int, int] = (400, 300)
     background: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    shadows: bool | str = False
 
     def __post_init__(self):
+        if self.shadows is True:
+            object.__setattr__(self, "shadows", "zpass")
+        if self.shadows is not False:
+            as_choice(self.shadows, "shadows", ("zpass", "zfail", "raycast"))
         surfaces = (self.surfaces,) if isinstance(self.surfaces, Surface) else tuple(self.surfaces)
         if not surfaces:
             raise ValueError("surfaces must hold at least one Surface, got none")

@@ -142,3 +142,18 @@ def test_unneeded_terms_give_the_same_result_faster():
     fast_time, fast = best_of(planned)
     np.testing.assert_allclose(fast.rgb, full.rgb, atol=1e-15)
     assert fast_time < full_time
+
+
+def test_plan_shadows_only_where_asked_and_possible():
+    base = default_scene((40, 30))
+    assert not plan(base).runs("shadows")  # not asked for
+    asked = Scene(base.surfaces, base.lights, base.camera, size=base.size, shadows=True)
+    decision = plan(asked).passes["shadows"]
+    assert decision.runs and asked.shadows == "zpass"
+    lone = Scene([Surface(pv.Sphere(), Material())], base.lights, base.camera, shadows="raycast")
+    decision = plan(lone).passes["shadows"]
+    assert not decision.runs and "convex" in decision.reason
+    dark = Scene(base.surfaces, [], base.camera, shadows=True)
+    assert not plan(dark).runs("shadows")
+    with pytest.raises(ValueError, match="shadows"):
+        Scene(base.surfaces, base.lights, base.camera, shadows="stencil")

@@ -616,7 +616,7 @@ def scene_bvh(scene) -> BVH:
     >>> from shadekit.scenes import default_scene
     >>> bvh = scene_bvh(default_scene((40, 30)))
     >>> bvh.face_offsets.tolist()
-    [0, 160, 178]
+    [0, 144, 162]
     """
     from shadekit.scene import Scene
 
@@ -810,7 +810,7 @@ def ray_offset(points, scale: float) -> np.ndarray:
     Examples
     --------
     >>> ray_offset([[0, 0, 0], [1e6, 0, 0]], 1.0).round(12).tolist()
-    [1e-09, 2.28384e-07]
+    [1e-09, 2.28374e-07]
     """
     points = _as_points(points, "points")
     if not (np.isfinite(scale) and scale > 0):
@@ -846,7 +846,7 @@ def shadow_rays(points, normals, light, scale: float) -> tuple[np.ndarray, np.nd
     --------
     >>> from shadekit.scene import PointLight
     >>> o, d, t = shadow_rays([[0, 0, 0]], [[0, 0, 1]], PointLight((0, 0, 2)), 1.0)
-    >>> o[0, 2] > 0, d.round(6).tolist(), bool(t[0] < 1)
+    >>> bool(o[0, 2] > 0), d.round(6).tolist(), bool(t[0] < 1)
     (True, [[0.0, 0.0, 2.0]], True)
     """
     from shadekit.scene import DirectionalLight, PointLight

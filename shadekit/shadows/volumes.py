@@ -60,6 +60,8 @@ FAR_CAP = 2
 
 # Faces whose plane passes closer than this (relative) to the light count as edge-on.
 _EDGE_ON = 1e-12
+# Pieces each shadow polygon is cut into along the extrusion (see shadow_volume).
+_SIDE_PIECES = 12
 # Far distance is at most this many times the region's radius; beyond, the volume is unreliable.
 _MAX_FAR_FACTOR = 1e6
 
@@ -235,9 +237,9 @@ def silhouette_edges(points, triangles, light, *, adjacency: EdgeAdjacency | Non
     >>> import pyvista as pv
     >>> from shadekit.scene import DirectionalLight
     >>> cube = pv.Cube().triangulate().clean()
-    >>> edges, m = silhouette_edges(cube.points, cube.regular_faces, DirectionalLight((0, 0, 1)))
-    >>> len(edges), sorted(set(m.tolist()))   # the 4 edges around the top face
-    (4, [2])
+    >>> edges, m = silhouette_edges(cube.points, cube.regular_faces, DirectionalLight((0.1, 0.2, 1)))
+    >>> len(edges), sorted(set(m.tolist()))   # the hexagon between the 3 lit and the 3 unlit sides
+    (6, [2])
     """
     _check_light(light)
     points = np.asarray(points, dtype=float)
@@ -261,7 +263,8 @@ class ShadowVolume:
     """The shadow volume of every surface of a scene for one light, as oriented triangles.
 
     World frame. Triangles are wound counter-clockwise seen from outside the volume
-    (normals point out). A shadow polygon (a side quad) is two triangles.
+    (normals point out). A shadow polygon (the side quad of a silhouette edge) is cut
+    into 12 pieces along the extrusion, each two triangles (short boxes keep counting fast).
 
     Attributes
     ----------
@@ -373,12 +376,20 @@ def _point_light_far_distance(light_position, points, triangles, edges, region):
         # The cut-off part of a side quad lies beyond its far chord, at >= R cos(theta / 2).
         ratios.append(np.linalg.norm(direction[edges[:, 0]] + direction[edges[:, 1]], axis=1) / 2)
     if len(triangles):
-        # A far cap lies in the plane through its three unit directions: distance R * ratio.
+        # A far cap is a flat triangle inscribed in the sphere of radius R. Its nearest point
+        # to the light is the foot of the perpendicular if that falls inside it (distance
+        # R * plane distance), else on an edge, a chord whose nearest point is its midpoint.
         a, b, c = (direction[triangles[:, k]] for k in range(3))
         normal = np.cross(b - a, c - a)
         length = np.linalg.norm(normal, axis=1)
-        ratios.append(np.divide(np.abs(np.einsum("ij,ij->i", normal, a)), length, out=np.ones_like(length),
-                                where=length > 0))
+        unit_normal = np.divide(normal, length[:, None], out=np.zeros_like(normal), where=length[:, None] > 0)
+        height = np.einsum("ij,ij->i", unit_normal, a)
+        foot = height[:, None] * unit_normal
+        inside = length > 0
+        for p, q in ((a, b), (b, c), (c, a)):
+            inside &= np.einsum("ij,ij->i", np.cross(q - p, foot - p), normal) >= 0
+        chord = np.minimum.reduce([np.linalg.norm(p + q, axis=1) / 2 for p, q in ((a, b), (b, c), (c, a))])
+        ratios.append(np.where(inside, np.abs(height), chord))
     ratio = np.concatenate(ratios) if ratios else np.ones(1)
     needed = 1.01 * r_region / np.maximum(ratio, 1e-300)
     limit = _MAX_FAR_FACTOR * r_region
@@ -392,7 +403,8 @@ def _point_light_far_distance(light_position, points, triangles, edges, region):
     return max(far, 1.01 * r_region), notes
 
 
-def shadow_volume(scene: Scene, light, *, region=None, far_distance: float | None = None) -> ShadowVolume:
+def shadow_volume(scene: Scene, light, *, region=None, far_distance: float | None = None,
+                  casters=None) -> ShadowVolume:
     """The shadow volume of every surface of ``scene`` for one light (multiplicity method).
 
     Parameters
@@ -408,6 +420,9 @@ def shadow_volume(scene: Scene, light, *, region=None, far_distance: float | Non
         shift against a directional light (world units). For pictures; the volume
         is then exact only where the automatic distance would not be larger
         (``reliable`` says whether it still clears the region).
+    casters : sequence of int, optional
+        Indices of the surfaces that cast (all by default). Counting needs them all;
+        a figure may show one caster's volume alone.
 
     Returns
     -------
@@ -429,6 +444,7 @@ def shadow_volume(scene: Scene, light, *, region=None, far_distance: float | Non
     if not isinstance(scene, Scene):
         raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
     _check_light(light)
+    casting = _casters(scene, casters)
     region_box = _region_of(scene, region)
     all_points, offsets = [], [0]
     for surface in scene.surfaces:
@@ -440,6 +456,8 @@ def shadow_volume(scene: Scene, light, *, region=None, far_distance: float | Non
     notes = []
     edge_on = non_manifold = inconsistent = 0
     for index, surface in enumerate(scene.surfaces):
+        if index not in casting:
+            continue
         prepared = surface.prepared
         triangles = prepared.triangles
         facing = light_facing(prepared.points, triangles, light)
@@ -501,23 +519,55 @@ def shadow_volume(scene: Scene, light, *, region=None, far_distance: float | Non
                 reliable = False
                 notes.append(f"far_distance {far:.6g} < {automatic:.6g}: the volume is truncated inside the region")
         far_points = points - far * to_light
-    u, v = edges[:, 0], edges[:, 1]
-    uf, vf = u + n, v + n
-    side = np.concatenate([np.stack([v, u, uf], axis=1), np.stack([v, uf, vf], axis=1)])
+    # Each shadow polygon is cut into _SIDE_PIECES pieces along the extrusion (shorter near
+    # the caster): long thin quads would have boxes that swallow the whole shadow and make
+    # every counting ray test every polygon. A cut point depends on its vertex alone, so
+    # neighbouring polygons share it bit for bit and the volume stays watertight.
+    silhouette_vertices, slot = np.unique(edges.ravel(), return_inverse=True)
+    slot = slot.reshape(-1, 2)
+    fraction = (np.arange(1, _SIDE_PIECES) / _SIDE_PIECES) ** 2
+    base = points[silhouette_vertices]
+    cuts = base[:, None, :] + fraction[None, :, None] * (far_points[silhouette_vertices] - base)[:, None, :]
+    cut_index = 2 * n + np.arange(cuts.shape[0] * cuts.shape[1]).reshape(cuts.shape[:2])
+    ladder_u = np.column_stack([edges[:, 0], cut_index[slot[:, 0]], edges[:, 0] + n])
+    ladder_v = np.column_stack([edges[:, 1], cut_index[slot[:, 1]], edges[:, 1] + n])
+    u0, u1 = ladder_u[:, :-1].ravel(), ladder_u[:, 1:].ravel()
+    v0, v1 = ladder_v[:, :-1].ravel(), ladder_v[:, 1:].ravel()
+    side = np.concatenate([np.stack([v0, u0, u1], axis=1), np.stack([v0, u1, v1], axis=1)])
+    weights = np.repeat(weights, _SIDE_PIECES)
+    edge_surface = np.repeat(edge_surface, _SIDE_PIECES)
     far_cap = near[:, ::-1] + n
     triangles = np.concatenate([near, side, far_cap]).astype(np.int64)
     weight = np.concatenate([np.ones(len(near), np.int64), weights, weights, np.ones(len(near), np.int64)])
-    kind = np.concatenate([np.full(len(near), NEAR_CAP), np.full(2 * len(edges), SIDE),
+    kind = np.concatenate([np.full(len(near), NEAR_CAP), np.full(len(side), SIDE),
                            np.full(len(near), FAR_CAP)]).astype(np.int8)
     surface = np.concatenate([near_surface, edge_surface, edge_surface, near_surface]).astype(np.int64)
-    volume = ShadowVolume(light, np.concatenate([points, far_points]), triangles, weight, kind, surface, far,
+    if len(casting) < len(scene.surfaces):
+        reliable = False
+        notes.append(f"only surfaces {sorted(casting)} cast: shadows of the others are missing")
+    volume = ShadowVolume(light, np.concatenate([points, far_points, cuts.reshape(-1, 3)]), triangles, weight,
+                          kind, surface, far,
                           region_box, reliable, tuple(notes), int(len(edges)))
     if not reliable:
         warnings.warn("shadow volume not reliable everywhere: " + "; ".join(notes), ShadowVolumeWarning, stacklevel=2)
     return volume
 
 
-def shadow_volumes(scene: Scene, *, caps: bool = False, far_distance: float | None = None) -> pv.MultiBlock:
+def _casters(scene: Scene, casters) -> set[int]:
+    if casters is None:
+        return set(range(len(scene.surfaces)))
+    chosen = set()
+    for item in casters:
+        if isinstance(item, bool) or not isinstance(item, (int, np.integer)) or not 0 <= item < len(scene.surfaces):
+            raise ValueError(f"casters must hold surface indices in [0, {len(scene.surfaces)}), got {casters!r}")
+        chosen.add(int(item))
+    if not chosen:
+        raise ValueError("casters must name at least one surface, got none")
+    return chosen
+
+
+def shadow_volumes(scene: Scene, *, caps: bool = False, far_distance: float | None = None,
+                   casters=None) -> pv.MultiBlock:
     """The scene's shadow volumes as pyvista meshes, one block per light.
 
     Parameters
@@ -530,6 +580,8 @@ def shadow_volumes(scene: Scene, *, caps: bool = False, far_distance: float | No
     far_distance : float, optional
         Extrusion length for pictures (see :func:`shadow_volume`); by default far
         enough to clear the scene and the camera, which can dwarf the scene.
+    casters : sequence of int, optional
+        Surfaces whose volumes are drawn (all by default).
 
     Returns
     -------
@@ -550,9 +602,9 @@ def shadow_volumes(scene: Scene, *, caps: bool = False, far_distance: float | No
     blocks = pv.MultiBlock()
     for i, light in enumerate(scene.lights):
         with warnings.catch_warnings():
-            # A forced far distance for a picture is truncated on purpose.
-            if far_distance is not None:
+            # A forced far distance or a choice of casters for a picture is partial on purpose.
+            if far_distance is not None or casters is not None:
                 warnings.simplefilter("ignore", ShadowVolumeWarning)
-            volume = shadow_volume(scene, light, far_distance=far_distance)
+            volume = shadow_volume(scene, light, far_distance=far_distance, casters=casters)
         blocks[f"light {i}"] = volume.to_polydata(caps=caps, camera_position=scene.camera.position)
     return blocks
