@@ -48,7 +48,8 @@ def as_scalar(value, name: str, *, minimum: float | None = None, exclusive: bool
 
 
 def as_choice(value, name: str, choices: tuple[str, ...]) -> str:
-    if value not in choices:
+    """``value`` if it is one of the strings ``choices``, else a ValueError naming ``name``."""
+    if not isinstance(value, str) or value not in choices:
         raise ValueError(f"{name} must be one of {choices}, got {value!r}")
     return value
 

@@ -75,10 +75,13 @@ def _compare(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``shadekit`` command."""
     args = _parser().parse_args(argv)
-    if args.command == "compare":
-        return _compare(args)
-    if args.command == "hexcone":
-        return _hexcone(args)
+    try:
+        if args.command == "compare":
+            return _compare(args)
+        if args.command == "hexcone":
+            return _hexcone(args)
+    except (ValueError, TypeError, OSError) as error:  # bad input: one line, not a traceback
+        raise SystemExit(f"shadekit {args.command}: {error}") from None
     return 2  # pragma: no cover - argparse rejects unknown commands
 
 

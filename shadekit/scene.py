@@ -159,6 +159,7 @@ class DirectionalLight:
 
     def __post_init__(self):
         direction = np.array(as_vector3(self.to_light, "to_light", nonzero=True))
+        direction = direction / np.abs(direction).max()  # so tiny vectors do not underflow when squared
         object.__setattr__(self, "to_light", tuple(float(x) for x in direction / np.linalg.norm(direction)))
         object.__setattr__(self, "color", as_vector3(self.color, "color", nonnegative=True))
         object.__setattr__(self, "intensity", as_scalar(self.intensity, "intensity", minimum=0.0))
@@ -268,7 +269,10 @@ class Camera:
                 self, "parallel_scale", as_scalar(self.parallel_scale, "parallel_scale", minimum=0.0, exclusive=True)
             )
         if self.clipping_range is not None:
-            near, far = (float(x) for x in self.clipping_range)
+            try:
+                near, far = (float(x) for x in self.clipping_range)
+            except (TypeError, ValueError):
+                raise ValueError(f"clipping_range must be (near, far), got {self.clipping_range!r}") from None
             if not (0 < near < far and np.isfinite(far)):
                 raise ValueError(f"clipping_range must be (near, far) with 0 < near < far, got {self.clipping_range!r}")
             object.__setattr__(self, "clipping_range", (near, far))
@@ -424,7 +428,13 @@ class Scene:
         for i, surface in enumerate(surfaces):
             if not isinstance(surface, Surface):
                 raise TypeError(f"surfaces[{i}] must be a Surface, got {type(surface).__name__}")
-        lights = tuple(self.lights) if not isinstance(self.lights, (DirectionalLight, PointLight)) else (self.lights,)
+        if isinstance(self.lights, (DirectionalLight, PointLight)):
+            lights = (self.lights,)
+        else:
+            try:
+                lights = tuple(self.lights)
+            except TypeError:
+                raise TypeError(f"lights must be a sequence of lights (possibly empty), got {self.lights!r}") from None
         for i, light in enumerate(lights):
             if not isinstance(light, (DirectionalLight, PointLight)):
                 raise TypeError(f"lights[{i}] must be a DirectionalLight or PointLight, got {type(light).__name__}")
@@ -441,6 +451,10 @@ class Scene:
         if not all(isinstance(x, (int, np.integer)) and not isinstance(x, bool) and x > 0 for x in (width, height)):
             raise ValueError(f"size must be two positive integers (W, H), got {self.size!r}")
         object.__setattr__(self, "size", (int(width), int(height)))
+        try:
+            self.clipping_range()
+        except ValueError as error:
+            raise ValueError(f"camera at {self.camera.position} looking at {self.camera.focal_point}: {error}") from None
 
     @property
     def aspect(self) -> float:

@@ -21,6 +21,7 @@ import vtk  # noqa: E402
 
 from shadekit import fields  # noqa: E402
 from shadekit._validate import as_choice  # noqa: E402
+from shadekit.geometry.distance import point_triangle_distance  # noqa: E402
 from shadekit.scene import PointLight, Scene  # noqa: E402
 
 __all__ = ["VTKFidelityWarning", "vtk_render", "vtk_coverage", "render_fields", "scene_plotter", "to_display_uint8", "MAX_VTK_SHININESS"]
@@ -34,10 +35,14 @@ class VTKFidelityWarning(UserWarning):
 
 
 def _scaled(rgb) -> tuple[float, tuple[float, float, float]]:
-    """Split per-channel coefficients into VTK's (scalar coefficient, colour)."""
+    """Split per-channel coefficients into VTK's (scalar coefficient, colour).
+
+    VTK clamps the coefficient to [0, 1] but not the colour, so a coefficient above 1
+    is carried by the colour.
+    """
     rgb = np.asarray(rgb, dtype=float)
-    top = float(rgb.max())
-    return (0.0, (1.0, 1.0, 1.0)) if top == 0 else (top, tuple(rgb / top))
+    coefficient = min(float(rgb.max()), 1.0)
+    return (0.0, (1.0, 1.0, 1.0)) if coefficient == 0 else (coefficient, tuple(rgb / coefficient))
 
 
 def scene_plotter(scene: Scene) -> pv.Plotter:
@@ -101,11 +106,16 @@ def _fidelity_warnings(scene: Scene) -> None:
             if material.shininess > MAX_VTK_SHININESS:
                 warnings.warn(f"surface {surface.name!r}: shininess {material.shininess:g} > 128; VTK draws 128",
                               VTKFidelityWarning, stacklevel=3)
+    if scene.camera.parallel and any(any(s.material.ks) for s in scene.surfaces):
+        warnings.warn("parallel camera: shadekit takes V constant (viewer at infinity); VTK draws highlights with "
+                      "V = normalize(eye - P)", VTKFidelityWarning, stacklevel=3)
     for light in scene.lights:
         if isinstance(light, PointLight) and light.clamp and light.attenuates:
             c1, c2, c3 = light.attenuation
-            d = np.concatenate([np.linalg.norm(s.prepared.points - light.position, axis=1) for s in scene.surfaces])
-            if np.min(c1 + c2 * d + c3 * d * d) < 1:
+            # The nearest surface point may lie inside a face, far from every vertex.
+            d = min(float(point_triangle_distance(light.position, s.prepared.points[s.prepared.triangles]).min())
+                    for s in scene.surfaces)
+            if c1 + c2 * d + c3 * d * d < 1:
                 warnings.warn(f"point light at {light.position}: the clamp min(fat, 1) matters in this scene; "
                               "VTK draws the unclamped 1 / (c1 + c2 d + c3 d^2)", VTKFidelityWarning, stacklevel=3)
 

@@ -47,11 +47,23 @@ def test_compare_figure_image_regression(verify_image_cache):
     plotter.show()
 
 
-def test_vtk_gouraud_loses_nothing_true_gouraud_loses_the_highlight():
-    """The figure's point, measured: the plane's highlight is in VTK's Gouraud and not in ours."""
-    result = compare(default_scene((200, 150)))
-    ours, vtk_gouraud = result.images["shadekit_gouraud"], result.images["vtk_gouraud"]
-    assert int(vtk_gouraud.max()) - int(ours.max()) > 20
+def test_vtk_gouraud_keeps_the_plane_highlight_true_gouraud_loses_it():
+    """The figure's point, measured on the plane alone: the highlight is in VTK's Gouraud, not in ours."""
+    from shadekit.compare import interior_mask
+    from shadekit.shading.fragment import render
+
+    scene = default_scene((200, 150))
+    result = compare(scene)
+    plane = interior_mask(render(scene, "flat").surface_id == 1)
+    ours, vtk_gouraud = result.images["shadekit_gouraud"][plane], result.images["vtk_gouraud"][plane]
+    assert int(vtk_gouraud.max()) - int(ours.max()) > 40
+
+
+def test_bad_size_is_a_one_line_error(tmp_path):
+    import pytest
+
+    with pytest.raises(SystemExit, match="size"):
+        main(["compare", "--out", str(tmp_path / "x.png"), "--size", "0", "10"])
 
 
 def test_hexcone_command_writes_the_figure(tmp_path):

@@ -128,6 +128,11 @@ def test_real_meshes_prepare_with_finite_normals(name):
 def test_inward_wound_closed_surface_is_turned_outward():
     # VTK's parametric ellipsoid is wound inward, with inward normals
     ellipsoid = pv.ParametricEllipsoid(1.5, 1.0, 0.7, u_res=20, v_res=12)
+    given = prepare_mesh(ellipsoid)
+    assert given.report.inward_kept and not given.report.orientation_flipped
+    expected, zero = normalize(np.asarray(ellipsoid.point_data["Normals"], dtype=float))  # used as given, unit length
+    np.testing.assert_allclose(given.vertex_normals, expected, atol=1e-6)
+    ellipsoid.point_data.clear()
     prepared = prepare_mesh(ellipsoid)
     assert prepared.report.orientation_flipped and prepared.report.boundary_edges == 0
     outward = np.einsum("ij,ij->i", prepared.face_normals, prepared.face_centroids - prepared.points.mean(axis=0))
@@ -142,3 +147,12 @@ def test_open_surface_keeps_its_winding():
     prepared = prepare_mesh(plane)
     assert not prepared.report.orientation_flipped and prepared.report.boundary_edges > 0
     np.testing.assert_allclose(prepared.face_normals[:, 2], -1)
+
+
+def test_input_arrays_are_carried_over():
+    mesh = pv.Plane(i_resolution=2, j_resolution=1)
+    mesh.point_data["temperature"] = np.arange(mesh.n_points, dtype=float)
+    mesh.cell_data["region"] = [3, 4]
+    out = prepare_mesh(mesh, weld=True).to_polydata()
+    assert out.cell_data["region"].tolist() == [3, 3, 4, 4]
+    np.testing.assert_array_equal(out.point_data["temperature"], mesh.point_data["temperature"])

@@ -108,3 +108,21 @@ def test_scene_validates():
     scene = Scene([surface], [], camera, size=(40, 30))
     near, far = scene.clipping_range()
     assert 0 < near < 2.5 and 3.5 < far
+
+
+def test_more_bad_input_names_the_argument():
+    surface = Surface(pv.Sphere(), Material())
+    camera = Camera(position=(0, 0, 3))
+    with pytest.raises(ValueError, match="clipping_range"):
+        Camera(position=(0, 0, 3), clipping_range=3)
+    with pytest.raises(TypeError, match="lights"):
+        Scene([surface], None, camera)
+    with pytest.raises(ValueError, match="camera"):
+        Scene([surface], [], Camera(position=(0, 0, 3), focal_point=(0, 0, 6)))
+    with pytest.raises(ValueError, match="specular"):
+        Material(specular=np.array(["phong"]))
+
+
+def test_tiny_to_light_is_normalised_without_overflow():
+    light = DirectionalLight((1e-200, 1e-200, 0))
+    assert light.to_light == pytest.approx((np.sqrt(0.5), np.sqrt(0.5), 0))

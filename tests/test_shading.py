@@ -110,10 +110,18 @@ def test_plan_skips_what_the_scene_does_not_call_for():
     assert "skipped" in str(p)
 
 
-def test_plan_constant_halfway_for_blinn_with_everything_at_infinity():
+def test_plan_constant_halfway_for_blinn_with_everything_at_infinity(monkeypatch):
     scene = ellipsoid_scene(material=Material(ks=0.5, specular="blinn"), lights=[DirectionalLight((1, 1, 1))],
                             camera=Camera((0, -5, 2), parallel_scale=2))
     assert plan(scene).runs("constant_halfway")
+    import shadekit.lighting.model as model
+
+    shapes = []
+    original = model.halfway
+    monkeypatch.setattr(model, "halfway", lambda L, V: shapes.append(np.broadcast_shapes(np.shape(L), np.shape(V)))
+                        or original(L, V))
+    shade(scene, "gouraud")
+    assert shapes == [(3,)]  # one H for the whole surface, computed once
     assert not plan(ellipsoid_scene(material=Material(ks=0.5, specular="blinn"))).runs("constant_halfway")
 
 

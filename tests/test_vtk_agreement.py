@@ -20,14 +20,14 @@ def test_flat_agrees_with_vtk_flat_on_the_default_scene():
     stats = flat_agreement(coincident_flat_scene(default_scene((240, 180))))
     print("default scene, flat vs VTK flat:", stats)
     assert stats["pixels"] > 10000
-    assert stats["within_1"] >= 0.999
+    assert stats["within_1"] >= 0.999 and stats["max"] <= 1
 
 
 def test_flat_agrees_with_vtk_flat_on_the_bunny(bunny):
     stats = flat_agreement(coincident_flat_scene(mesh_scene(bunny, size=(240, 240))))
     print("bunny, flat vs VTK flat:", stats)
     assert stats["pixels"] > 10000
-    assert stats["within_1"] >= 0.999
+    assert stats["within_1"] >= 0.999 and stats["max"] <= 1
 
 
 def test_flat_differs_from_vtk_with_a_point_light_and_highlight():
@@ -78,3 +78,26 @@ def test_vtk_fidelity_warnings_say_what_was_drawn():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         vtk_render(base, "flat")  # a scene VTK can express warns nothing
+
+
+def test_coefficients_above_one_reach_vtk_through_the_colour():
+    """VTK clamps SetDiffuse to [0, 1]; kd = 1.8 must still be drawn as kd = 1.8."""
+    quad = pv.Plane(i_size=2, j_size=2, i_resolution=4, j_resolution=4)
+    scene = Scene([Surface(quad, Material(color=(0.5, 0.4, 0.3), ka=0.05, kd=1.8))],
+                  [DirectionalLight((0.3, 0.2, 1), intensity=0.4)], Camera((0, 0, 4)), size=(80, 60))
+    assert flat_agreement(scene)["max"] <= 1
+
+
+def test_clamp_warning_sees_a_light_close_to_the_middle_of_a_face():
+    quad = pv.Plane(i_size=4, j_size=4, i_resolution=1, j_resolution=1)
+    scene = Scene([Surface(quad, Material())], [PointLight((0, 0, 0.4), attenuation=(0, 0, 1), clamp=True)],
+                  Camera((0, -3, 3)), size=(40, 30))
+    with pytest.warns(VTKFidelityWarning, match="unclamped"):
+        vtk_render(scene, "phong")
+
+
+def test_parallel_camera_with_highlight_warns():
+    scene = Scene([Surface(pv.Sphere(), Material(ks=0.5))], [DirectionalLight((0, 0, 1))],
+                  Camera((0, 0, 3), parallel_scale=1.0), size=(40, 30))
+    with pytest.warns(VTKFidelityWarning, match="parallel"):
+        vtk_render(scene, "phong")

@@ -30,8 +30,11 @@ class PreparationReport:
     unreferenced_points : points no valid face uses (normal 0; they do not shade)
     boundary_edges : edges used by one face only, with points compared by position
         (so texture seams do not count); 0 for a closed surface
-    orientation_flipped : a closed surface wound inward was turned outward (given
-        normals that agreed with the inward winding are turned with it)
+    orientation_flipped : a closed surface wound inward was turned outward (only when
+        its normals are computed)
+    inward_kept : a closed surface wound inward kept as it is, because its normals are
+        given (the user's data); per-fragment shading still lights its visible side,
+        as VTK does, by flipping back-facing normals
     crease_vertices_added : copies made by feature-angle splitting
     normals_source : "given" (the mesh's active point normals) or the rule used
     """
@@ -49,6 +52,7 @@ class PreparationReport:
     normals_source: str
     boundary_edges: int = 0
     orientation_flipped: bool = False
+    inward_kept: bool = False
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -60,7 +64,8 @@ class PreparationReport:
             f"{self.polygons_triangulated} polygons triangulated, {self.points_welded} points welded, "
             f"{self.degenerate_faces_dropped} degenerate faces dropped, "
             f"{self.zero_normal_vertices} zero-normal vertices, {self.crease_vertices_added} crease copies, "
-            f"{self.boundary_edges} boundary edges{', winding flipped outward' if self.orientation_flipped else ''}; "
+            f"{self.boundary_edges} boundary edges{', winding flipped outward' if self.orientation_flipped else ''}"
+            f"{', wound inward (kept: normals given)' if self.inward_kept else ''}; "
             f"normals: {self.normals_source}"
         )
 
@@ -78,6 +83,10 @@ class PreparedMesh:
     vertex_normals : (n, 3) unit, or 0 where undefined (see the report)
     source_cell : (m,) index of the input cell each triangle came from
     report : PreparationReport
+    source_point : (n,) index of the input point each point is (or copies)
+    source : pyvista.PolyData or None
+        The input surface those indices refer to (the input mesh itself for a PolyData),
+        whose arrays :meth:`to_polydata` carries over. Not modified.
     """
 
     points: np.ndarray
@@ -87,17 +96,46 @@ class PreparedMesh:
     vertex_normals: np.ndarray
     source_cell: np.ndarray
     report: PreparationReport
+    source_point: np.ndarray | None = None
+    source: pv.PolyData | None = None
 
     @property
     def face_centroids(self) -> np.ndarray:
         """(m, 3) centroids, where the flat model takes L and V."""
         return self.points[self.triangles].mean(axis=1)
 
-    def to_polydata(self) -> pv.PolyData:
-        """A new PolyData: the triangles, ``Normals`` (active point normals),
-        ``face_normals`` and ``source_cell`` as cell data."""
+    def to_polydata(self, *, carry_arrays: bool = True) -> pv.PolyData:
+        """A new PolyData of the prepared triangles.
+
+        Parameters
+        ----------
+        carry_arrays : bool, keyword-only
+            Copy the input's own point and cell arrays over (through ``source_point``
+            and ``source_cell``: a triangle gets its polygon's values, a welded or split
+            point its representative's), so the result is the user's mesh plus fields.
+
+        Returns
+        -------
+        pyvista.PolyData
+            With ``Normals`` (active point normals), and ``face_normals`` and
+            ``source_cell`` as cell data.
+
+        Examples
+        --------
+        >>> import pyvista as pv
+        >>> quad = pv.Plane(i_resolution=1, j_resolution=1)
+        >>> quad.cell_data["region"] = [7]
+        >>> prepare_mesh(quad).to_polydata().cell_data["region"].tolist()
+        [7, 7]
+        """
         faces = np.hstack([np.full((len(self.triangles), 1), 3), self.triangles]).ravel()
         mesh = pv.PolyData(self.points.copy(), faces=faces)
+        if carry_arrays and self.source is not None:
+            for name in self.source.point_data.keys():
+                if name != self.source.point_data.active_normals_name:
+                    mesh.point_data[name] = np.asarray(self.source.point_data[name])[self.source_point]
+            for name in self.source.cell_data.keys():
+                mesh.cell_data[name] = np.asarray(self.source.cell_data[name])[self.source_cell]
         mesh.point_data["Normals"] = self.vertex_normals
         mesh.point_data.active_normals_name = "Normals"
         mesh.cell_data["face_normals"] = self.face_normals
@@ -105,8 +143,9 @@ class PreparedMesh:
         return mesh
 
 
-def _triangles_of(mesh: pv.DataSet) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None, int]:
-    """Points, triangles, source cells, given point normals and the number of polygons split."""
+def _triangles_of(mesh: pv.DataSet):
+    """Points, triangles, source cells, given point normals, the number of polygons split,
+    and the surface whose point and cell indices those refer to."""
     surface = mesh if isinstance(mesh, pv.PolyData) else mesh.extract_surface(algorithm=None)
     if surface.n_lines or surface.n_verts:
         raise ValueError(
@@ -125,22 +164,27 @@ def _triangles_of(mesh: pv.DataSet) -> tuple[np.ndarray, np.ndarray, np.ndarray,
     triangles = work.regular_faces.astype(np.int64) if work.n_cells else np.zeros((0, 3), np.int64)
     source = np.asarray(work.cell_data["source_cell"], dtype=np.int64)
     given = None if given is None else np.asarray(given, dtype=float)
-    return np.asarray(work.points, dtype=float), triangles, source, given, polygons_split
+    return np.asarray(work.points, dtype=float), triangles, source, given, polygons_split, surface
 
 
 def weld_points(points: np.ndarray, triangles: np.ndarray, given_normals: np.ndarray | None = None):
     """Merge exactly coincident points (and, with given normals, only those whose normals agree).
 
+    Parameters
+    ----------
+    points : (n, 3) float ; triangles : (m, 3) int ; given_normals : (n, 3) or None
+
     Returns
     -------
-    points : (k, 3), triangles : (m, 3) re-indexed, normals : (k, 3) or None, welded : int
+    points : (k, 3), triangles : (m, 3) re-indexed, normals : (k, 3) or None, welded : int,
+    kept : (k,) the input point each output point is
 
     Examples
     --------
     >>> p = np.array([[0., 0, 0], [1, 0, 0], [0, 1, 0], [1, 0, 0]])
-    >>> _, t, _, n = weld_points(p, np.array([[0, 1, 2], [3, 2, 0]]))
-    >>> t.tolist(), n
-    ([[0, 1, 2], [1, 2, 0]], 1)
+    >>> _, t, _, n, kept = weld_points(p, np.array([[0, 1, 2], [3, 2, 0]]))
+    >>> t.tolist(), n, kept.tolist()
+    ([[0, 1, 2], [1, 2, 0]], 1, [0, 1, 2])
     """
     key = points if given_normals is None else np.hstack([points, given_normals])
     _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
@@ -151,7 +195,7 @@ def weld_points(points: np.ndarray, triangles: np.ndarray, given_normals: np.nda
     new_index = rank[inverse.ravel()]
     kept = first[order]
     normals = None if given_normals is None else given_normals[kept]
-    return points[kept], new_index[triangles], normals, len(points) - len(kept)
+    return points[kept], new_index[triangles], normals, len(points) - len(kept), kept
 
 
 def split_creases(triangles: np.ndarray, face_normals: np.ndarray, feature_angle: float,
@@ -269,25 +313,22 @@ def prepare_mesh(mesh: pv.DataSet, *, normals: str = "mean", weld: bool = False,
     >>> prepared.report.polygons_triangulated, len(prepared.triangles)
     (6, 12)
     """
-    points, triangles, source, given, polygons_split = _triangles_of(mesh)
+    points, triangles, source, given, polygons_split, surface = _triangles_of(mesh)
     input_points, input_cells = int(mesh.n_points), int(mesh.n_cells)
     welded = 0
+    source_point = np.arange(len(points))
     if weld:
-        points, triangles, given, welded = weld_points(points, triangles, given)
+        points, triangles, given, welded, source_point = weld_points(points, triangles, given)
     face_normals, face_areas, degenerate = face_geometry(points, triangles)
     valid = ~degenerate
     triangles, source = triangles[valid], source[valid]
     face_normals, face_areas = face_normals[valid], face_areas[valid]
     boundary = boundary_edge_count(points, triangles) if len(triangles) else 0
-    # A closed surface wound inward would be lit from inside; turn it outward. An open
-    # surface has no inside, so its winding is kept as given.
-    flipped = bool(boundary == 0 and len(triangles) and signed_volume(points, triangles) < 0)
+    # A closed surface wound inward would get inward normals; turn it outward. An open
+    # surface has no inside, and given normals are the user's word: both are kept.
+    inward = bool(boundary == 0 and len(triangles) and signed_volume(points, triangles) < 0)
+    flipped = inward and given is None
     if flipped:
-        if given is not None:
-            # Given normals that agreed with the inward winding are inward too: turn them with it.
-            agreement = np.einsum("mi,mi->m", given[triangles].sum(axis=1), face_normals)
-            if np.sum(agreement > 0) > np.sum(agreement < 0):
-                given = -given
         triangles = triangles[:, ::-1].copy()
         face_normals = -face_normals
     added = 0
@@ -299,6 +340,7 @@ def prepare_mesh(mesh: pv.DataSet, *, normals: str = "mean", weld: bool = False,
             triangles, point_source = split_creases(triangles, face_normals, feature_angle, len(points))
             added = len(point_source) - len(points)
             points = points[point_source]
+            source_point = source_point[point_source]
         point_normals, zero = vertex_normals(points, triangles, face_normals, face_areas,
                                              np.ones(len(triangles), bool), normals)
         source_rule = normals if feature_angle is None else f"{normals}, creases over {feature_angle:g} deg split"
@@ -309,8 +351,9 @@ def prepare_mesh(mesh: pv.DataSet, *, normals: str = "mean", weld: bool = False,
         output_triangles=len(triangles), polygons_triangulated=polygons_split, points_welded=int(welded),
         degenerate_faces_dropped=int(degenerate.sum()), zero_normal_vertices=int(np.sum(zero & referenced)),
         unreferenced_points=int(np.sum(~referenced)), crease_vertices_added=int(added), normals_source=source_rule,
-        boundary_edges=boundary, orientation_flipped=flipped,
+        boundary_edges=boundary, orientation_flipped=flipped, inward_kept=inward and not flipped,
     )
     if len(triangles) == 0:
         raise ValueError(f"mesh has no non-degenerate faces ({report.degenerate_faces_dropped} degenerate)")
-    return PreparedMesh(points, triangles, face_normals, face_areas, point_normals, source, report)
+    return PreparedMesh(points, triangles, face_normals, face_areas, point_normals, source, report,
+                        source_point, surface)

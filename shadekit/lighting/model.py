@@ -229,6 +229,8 @@ def illuminate(points, normals, V, lights, material, ambient, *, terms=None) -> 
         Ia.
     terms : set of str or None, keyword-only
         Terms to compute among ``{"ambient", "diffuse", "specular", "attenuation"}``
+        (a Blinn highlight under a directional light and a constant V computes H
+        once: the planner's ``constant_halfway``)
         (from :func:`shadekit.plan`, which leaves out what the scene does not call
         for); ``None`` computes all. A term left out is zero; without
         ``"attenuation"`` fat is taken as 1 (exact when every point light's
@@ -255,16 +257,21 @@ def illuminate(points, normals, V, lights, material, ambient, *, terms=None) -> 
     diffuse_term, specular_term = zeros.copy(), zeros.copy()
     kd, ks = np.asarray(material.kd_rgb), np.asarray(material.ks_rgb)
     want_diffuse, want_specular = "diffuse" in terms, "specular" in terms
+    V = np.asarray(V, dtype=float)
     for light in lights:
         if not (want_diffuse or want_specular):
             break
+        if not any(light.radiance):
+            continue  # a light with no intensity adds nothing
         L, fat = light_vectors(points, light, attenuate="attenuation" in terms)
         Il = np.asarray(light.radiance)
         if want_diffuse:
             diffuse_term += (fat * lambert(normals, L))[..., None] * (Il * kd)
         if want_specular:
             if material.specular == "blinn":
-                highlight = blinn_specular(normals, L, V, material.shininess)
+                # Light and viewer at infinity: one halfway vector for the whole surface.
+                H = halfway(L, V) if L.shape == (3,) and V.shape == (3,) else None
+                highlight = blinn_specular(normals, L, V, material.shininess, H=H)
             else:
                 highlight = phong_specular(normals, L, V, material.shininess)
             specular_term += (fat * highlight)[..., None] * (Il * ks)
