@@ -34,6 +34,15 @@ VTK_GOURAUD_NOTE = ("VTK's 'Gouraud' lights each fragment (= its Phong).\n"
 def interior_mask(coverage: np.ndarray) -> np.ndarray:
     """Covered pixels whose 4 neighbours are covered too (silhouette pixels removed).
 
+    Parameters
+    ----------
+    coverage : array_like of bool, shape (H, W)
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (H, W)
+        False on the image border.
+
     Examples
     --------
     >>> c = np.zeros((5, 5), bool); c[1:4, 1:4] = True
@@ -52,7 +61,19 @@ def interior_mask(coverage: np.ndarray) -> np.ndarray:
 
 
 def difference_stats(ours: np.ndarray, reference: np.ndarray, mask: np.ndarray) -> dict:
-    """Grey-level differences (max over channels) over ``mask``: max, mean, share within 1.
+    """Grey-level differences (max over channels) over ``mask``.
+
+    Parameters
+    ----------
+    ours, reference : numpy.ndarray of uint8, shape (H, W, 3)
+    mask : numpy.ndarray of bool, shape (H, W)
+        The pixels that count (usually :func:`interior_mask` of the coverage).
+
+    Returns
+    -------
+    dict
+        ``pixels`` (how many counted), ``max`` and ``mean`` (grey levels of 255),
+        ``within_1`` (share of pixels at most one level apart); ``None`` when no pixel counts.
 
     Examples
     --------
@@ -68,7 +89,24 @@ def difference_stats(ours: np.ndarray, reference: np.ndarray, mask: np.ndarray) 
 
 
 def scene_description(scene: Scene) -> dict:
-    """A JSON-ready description of the scene (materials, lights, camera, size)."""
+    """A JSON-ready description of the scene.
+
+    Parameters
+    ----------
+    scene : Scene
+
+    Returns
+    -------
+    dict
+        Size, ambient, background, camera (with the clipping range used), lights,
+        and per surface its material, triangle count and preparation report.
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> scene_description(default_scene((40, 30)))["lights"][0]["type"]
+    'point'
+    """
     def light(l):
         if isinstance(l, DirectionalLight):
             return {"type": "directional", "to_light": l.to_light, "color": l.color, "intensity": l.intensity}
@@ -92,6 +130,21 @@ def coincident_flat_scene(scene: Scene) -> Scene:
 
     There the course's flat model (L and V at the centroid) and VTK's flat (L and V
     per fragment, face normal) compute the same colour, so they must agree.
+
+    Parameters
+    ----------
+    scene : Scene
+
+    Returns
+    -------
+    Scene
+        Same surfaces (materials with ks = 0), camera and size; one directional light.
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> coincident_flat_scene(default_scene((40, 30))).lights[0].to_light[2] > 0
+    True
     """
     surfaces = [Surface(s.mesh, Material(color=s.material.color, ka=s.material.ka, kd=s.material.kd, ks=0),
                         normals=s.normals, weld=s.weld, feature_angle=s.feature_angle, name=s.name)
@@ -101,7 +154,23 @@ def coincident_flat_scene(scene: Scene) -> Scene:
 
 
 def flat_agreement(scene: Scene) -> dict:
-    """:func:`difference_stats` of shadekit's flat colours (drawn unlit) against VTK's flat."""
+    """How shadekit's flat colours (drawn unlit) differ from VTK's flat render.
+
+    Parameters
+    ----------
+    scene : Scene
+
+    Returns
+    -------
+    dict
+        :func:`difference_stats` over VTK's interior pixels.
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> flat_agreement(coincident_flat_scene(default_scene((80, 60))))["max"]
+    0
+    """
     ours = render_fields(scene, shade(scene, "flat"), fields.FLAT_RGB)
     return difference_stats(ours, vtk_render(scene, "flat"), interior_mask(vtk_coverage(scene)))
 

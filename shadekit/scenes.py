@@ -24,6 +24,10 @@ def default_scene(size: tuple[int, int] = (400, 300)) -> Scene:
     size : (W, H)
         Image size in pixels.
 
+    Returns
+    -------
+    Scene
+
     Examples
     --------
     >>> scene = default_scene((200, 150))
@@ -55,6 +59,11 @@ def mesh_scene(mesh: pv.DataSet, *, size: tuple[int, int] = (400, 400), weld: bo
     point_light : bool
         A point light near the camera (attenuation (1, 0, 0)) or a directional light
         from the same side.
+
+    Returns
+    -------
+    Scene
+        One surface named "mesh".
 
     Examples
     --------

@@ -46,7 +46,28 @@ def _scaled(rgb) -> tuple[float, tuple[float, float, float]]:
 
 
 def scene_plotter(scene: Scene) -> pv.Plotter:
-    """An off-screen plotter with the scene's camera, background, size, no lights, no anti-aliasing."""
+    """An off-screen plotter set up like the scene, with nothing in it yet.
+
+    Parameters
+    ----------
+    scene : Scene
+        Gives the window size, background, camera (position, focal point, view up,
+        view angle or parallel scale) and the clipping range.
+
+    Returns
+    -------
+    pyvista.Plotter
+        No lights (``lighting="none"``), multisampling and anti-aliasing off, the
+        camera fixed (pyvista will not reset it). Add actors and lights, then render.
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> plotter = scene_plotter(default_scene((40, 30)))
+    >>> plotter.window_size, plotter.camera.GetViewAngle()
+    ([40, 30], 35.0)
+    >>> plotter.close()
+    """
     width, height = scene.size
     plotter = pv.Plotter(off_screen=True, window_size=[width, height], lighting="none")
     plotter.render_window.SetMultiSamples(0)
@@ -186,7 +207,22 @@ def vtk_render(scene: Scene, interpolation: str = "phong") -> np.ndarray:
 
 
 def to_display_uint8(rgb) -> np.ndarray:
-    """Linear float colours to uint8: round to nearest, saturate (as OpenGL writes them)."""
+    """Linear float colours to uint8: round to nearest, saturate (as OpenGL writes them).
+
+    Parameters
+    ----------
+    rgb : array_like, shape (..., 3)
+        Linear colours, any range.
+
+    Returns
+    -------
+    numpy.ndarray of uint8, same shape
+
+    Examples
+    --------
+    >>> to_display_uint8([[0.5, 1.2, -0.1]]).tolist()
+    [[128, 255, 0]]
+    """
     return np.clip(np.rint(np.asarray(rgb, dtype=float) * 255.0), 0, 255).astype(np.uint8)
 
 
@@ -206,6 +242,14 @@ def render_fields(scene: Scene, meshes, field: str) -> np.ndarray:
     Returns
     -------
     numpy.ndarray, shape (H, W, 3), uint8
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> from shadekit.shading import shade
+    >>> scene = default_scene((40, 30))
+    >>> render_fields(scene, shade(scene, "flat"), "flat_rgb").shape
+    (30, 40, 3)
     """
     plotter = scene_plotter(scene)
     blocks = [meshes] if isinstance(meshes, pv.PolyData) else [meshes[k] for k in meshes.keys()]
@@ -237,7 +281,24 @@ def render_fields(scene: Scene, meshes, field: str) -> np.ndarray:
 
 
 def vtk_coverage(scene: Scene) -> np.ndarray:
-    """(H, W) bool: pixels VTK covers with any surface (an unlit white render)."""
+    """Which pixels VTK covers with any surface (an unlit white render).
+
+    Parameters
+    ----------
+    scene : Scene
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (H, W)
+        Row 0 at the top.
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> coverage = vtk_coverage(default_scene((40, 30)))
+    >>> coverage.shape, bool(coverage.any())
+    ((30, 40), True)
+    """
     plotter = scene_plotter(scene)
     plotter.renderer.SetBackground(0.0, 0.0, 0.0)
     for surface in scene.surfaces:

@@ -205,6 +205,14 @@ def split_creases(triangles: np.ndarray, face_normals: np.ndarray, feature_angle
     Two faces that share an edge belong to the same fan at both of the edge's ends
     when the angle between their normals is at most ``feature_angle`` degrees.
 
+    Parameters
+    ----------
+    triangles : (m, 3) int ; face_normals : (m, 3) unit
+    feature_angle : float
+        Degrees.
+    n_points : int
+        Number of input points (new copies are numbered after them).
+
     Returns
     -------
     triangles : (m, 3) re-indexed into the new points

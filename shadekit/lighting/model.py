@@ -112,7 +112,17 @@ def light_vectors(points, light, *, attenuate: bool = True) -> tuple[np.ndarray,
 
 
 def lambert(N, L) -> np.ndarray:
-    """Lambert's cosine ``max(N·L, 0)``, shape (...).
+    """Lambert's cosine ``max(N·L, 0)``.
+
+    Parameters
+    ----------
+    N, L : array_like, shape (..., 3)
+        Unit normal and unit vector toward the light (broadcast against each other).
+
+    Returns
+    -------
+    numpy.ndarray, shape (...)
+        In [0, 1]; the dot product is clamped to [-1, 1] first.
 
     Examples
     --------
@@ -159,13 +169,43 @@ def phong_specular(N, L, V, shininess: float) -> np.ndarray:
 
 
 def halfway(L, V) -> np.ndarray:
-    """``H = (L + V) / |L + V|``, the zero vector where ``L + V = 0``; shape broadcast of L, V."""
+    """The halfway vector ``H = (L + V) / |L + V|``.
+
+    Parameters
+    ----------
+    L, V : array_like, shape (..., 3)
+        Unit vectors toward the light and the viewer.
+
+    Returns
+    -------
+    numpy.ndarray, shape broadcast of L and V
+        Unit vectors; the zero vector where ``L + V = 0`` (H undefined, no highlight).
+
+    Examples
+    --------
+    >>> halfway([1.0, 0, 0], [0, 1.0, 0]).round(6).tolist()
+    [0.707107, 0.707107, 0.0]
+    """
     H, _ = normalize(np.add(L, V))
     return H
 
 
 def blinn_specular(N, L, V, shininess: float, *, H=None) -> np.ndarray:
-    """Blinn's highlight ``lum * max(N·H, 0)^n``; pass ``H`` to reuse a constant halfway vector.
+    """Blinn's highlight ``lum * max(N·H, 0)^n``.
+
+    Parameters
+    ----------
+    N, L, V : array_like, shape (..., 3)
+        Unit normal, unit vector to the light, unit vector to the viewer.
+    shininess : float
+        n >= 0.
+    H : array_like, shape (..., 3) or (3,), optional, keyword-only
+        A precomputed halfway vector (constant when light and viewer are at infinity).
+
+    Returns
+    -------
+    numpy.ndarray, shape (...)
+        In [0, 1]; 0 where ``N·L <= 0`` (the lum gate) or H is undefined.
 
     Examples
     --------
@@ -191,6 +231,14 @@ def view_vectors(points, camera) -> np.ndarray:
     Returns
     -------
     numpy.ndarray, shape (..., 3) for perspective, (3,) for parallel (viewer at infinity).
+
+    Examples
+    --------
+    >>> from shadekit.scene import Camera
+    >>> view_vectors([[0, 0, 0]], Camera((0, 0, 2))).tolist()
+    [[0.0, 0.0, 1.0]]
+    >>> (view_vectors([[5, 5, 0]], Camera((0, 0, 2), parallel_scale=1)) + 0.0).tolist()  # + 0.0: no -0.0
+    [0.0, 0.0, 1.0]
     """
     if camera.parallel:
         return -np.asarray(camera.direction, dtype=float)

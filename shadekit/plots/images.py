@@ -9,10 +9,23 @@ __all__ = ["add_image", "difference_heatmap", "signed_difference", "image_panels
 
 
 def add_image(plotter: pv.Plotter, image: np.ndarray, title: str | None = None, *, font_size: int = 9) -> None:
-    """Draw an (H, W, 3) uint8 image in the plotter's active renderer, pixel for pixel.
+    """Draw an image in the plotter's active renderer, pixel for pixel.
 
     The recipe of ARCHITECTURE.md: a ``pv.ImageData`` with one cell per pixel,
     ``rgb=True``, lighting off, a parallel camera whose scale is H / 2.
+
+    Parameters
+    ----------
+    plotter : pyvista.Plotter
+    image : numpy.ndarray of uint8, shape (H, W, 3)
+        Row 0 at the top.
+    title : str, optional
+        Written at the top edge.
+    font_size : int, keyword-only
+
+    Returns
+    -------
+    None
 
     Examples
     --------
@@ -40,9 +53,19 @@ def add_image(plotter: pv.Plotter, image: np.ndarray, title: str | None = None, 
 
 
 def difference_heatmap(a: np.ndarray, b: np.ndarray, *, scale: float = 16.0, mask=None) -> np.ndarray:
-    """|a - b| (max over channels, grey levels) as a black -> red -> yellow uint8 image.
+    """|a - b| (max over channels, grey levels) as a black -> red -> yellow image.
 
-    ``scale`` grey levels map to full yellow; pixels outside ``mask`` are dark blue.
+    Parameters
+    ----------
+    a, b : numpy.ndarray of uint8, shape (H, W, 3)
+    scale : float, keyword-only
+        Grey levels that map to full yellow.
+    mask : array_like of bool, shape (H, W), optional
+        Pixels outside it are dark blue.
+
+    Returns
+    -------
+    numpy.ndarray of uint8, shape (H, W, 3)
 
     Examples
     --------
@@ -63,8 +86,18 @@ def difference_heatmap(a: np.ndarray, b: np.ndarray, *, scale: float = 16.0, mas
 def signed_difference(ours: np.ndarray, reference: np.ndarray, *, scale: float = 16.0, mask=None) -> np.ndarray:
     """``ours - reference`` as an image: red where ours is brighter, blue where darker.
 
-    The channel of largest magnitude decides each pixel; ``scale`` grey levels give full
-    intensity, 0 is black; pixels outside ``mask`` are dark grey.
+    Parameters
+    ----------
+    ours, reference : numpy.ndarray of uint8, shape (H, W, 3)
+    scale : float, keyword-only
+        Grey levels that give full intensity (0 is black).
+    mask : array_like of bool, shape (H, W), optional
+        Pixels outside it are dark grey.
+
+    Returns
+    -------
+    numpy.ndarray of uint8, shape (H, W, 3)
+        The channel of largest magnitude decides each pixel.
 
     Examples
     --------
@@ -91,9 +124,27 @@ def image_panels(panels: list[tuple[str, np.ndarray]], *, columns: int, footer: 
                  footer_panel: int = -1, off_screen: bool = True) -> pv.Plotter:
     """A plotter with one titled image per subplot, row-major, all the size of the first.
 
-    ``footer`` is written at the bottom of panel ``footer_panel`` (default: the last).
-    Returns the plotter (not shown), so callers can ``screenshot`` it or hand it to
-    pytest-pyvista.
+    Parameters
+    ----------
+    panels : list of (title, image)
+        Images (H, W, 3) uint8, all the size of the first.
+    columns : int, keyword-only
+    footer : str, optional, keyword-only
+        Written at the bottom of panel ``footer_panel`` (default: the last).
+    off_screen : bool, keyword-only
+
+    Returns
+    -------
+    pyvista.Plotter
+        Not shown, so callers can ``screenshot`` it or hand it to pytest-pyvista.
+
+    Examples
+    --------
+    >>> black = np.zeros((6, 8, 3), np.uint8)
+    >>> plotter = image_panels([("a", black), ("b", black)], columns=2)
+    >>> plotter.window_size
+    [16, 6]
+    >>> plotter.close()
     """
     rows = -(-len(panels) // columns)
     height, width = panels[0][1].shape[:2]

@@ -19,11 +19,24 @@ __all__ = ["shade", "shade_surface", "sample_points", "toward_viewer"]
 def sample_points(surface: Surface, model: str) -> tuple[np.ndarray, np.ndarray]:
     """Where the model evaluates light, and the normals there.
 
+    Parameters
+    ----------
+    surface : Surface
+    model : {"flat", "gouraud"}
+
     Returns
     -------
     points, normals : numpy.ndarray, shape (k, 3), world frame
         Face centroids and face normals for ``"flat"`` (the course's rule), vertices
         and vertex normals for ``"gouraud"``.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> from shadekit.scene import Material, Surface
+    >>> points, normals = sample_points(Surface(pv.Plane(i_resolution=1, j_resolution=1), Material()), "flat")
+    >>> points.shape, normals[:, 2].tolist()
+    ((2, 3), [1.0, 1.0])
     """
     prepared = surface.prepared
     if model == "flat":
@@ -41,6 +54,11 @@ def toward_viewer(face_normals: np.ndarray, V: np.ndarray) -> np.ndarray:
     ----------
     face_normals : (m, 3) ; V : (m, 3) or (3,) unit vectors toward the viewer
 
+    Returns
+    -------
+    numpy.ndarray, shape (m, 3)
+        The normals, negated where ``N·V < 0``.
+
     Examples
     --------
     >>> toward_viewer(np.array([[0., 0, 1], [0, 0, -1]]), np.array([0., 0, 1]))[:, 2].tolist()
@@ -51,7 +69,31 @@ def toward_viewer(face_normals: np.ndarray, V: np.ndarray) -> np.ndarray:
 
 
 def shade_surface(scene: Scene, index: int, model: str, *, terms=None) -> tuple[pv.PolyData, Illumination]:
-    """Shade one surface of ``scene``; returns the field-carrying copy and the raw terms."""
+    """Shade one surface of ``scene``.
+
+    Parameters
+    ----------
+    scene : Scene
+    index : int
+        Which of ``scene.surfaces``.
+    model : {"flat", "gouraud"}
+    terms : set of str or None, keyword-only
+        What :func:`shadekit.lighting.illuminate` computes (``None``: everything).
+
+    Returns
+    -------
+    mesh : pyvista.PolyData
+        The prepared copy carrying the fields (see :func:`shade`).
+    terms : Illumination
+        The raw per-face or per-vertex terms, shape (k, 3).
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> mesh, terms = shade_surface(default_scene((40, 30)), 1, "gouraud")
+    >>> terms.rgb.shape == (mesh.n_points, 3)
+    True
+    """
     surface = scene.surfaces[index]
     points, normals = sample_points(surface, model)
     V = view_vectors(points, scene.camera)
