@@ -6,7 +6,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-__all__ = ["Fragments", "ScreenTriangles"]
+__all__ = ["Fragments", "LayeredFragments", "ScreenTriangles"]
 
 
 def _freeze(record) -> None:
@@ -138,3 +138,87 @@ class Fragments:
         """
         pixels = np.flatnonzero(self.surface_id.ravel() == surface)
         return pixels, self.face_id.ravel()[pixels]
+
+
+@dataclass(frozen=True, eq=False)
+class LayeredFragments:
+    """Every fragment of every pixel, front to back: the z-buffer with a leading layer axis.
+
+    Layer 0 is the nearest fragment of each pixel (the z-buffer's winner, equal-depth
+    ties resolved as ``GL_LEQUAL`` does), layer ``count - 1`` the farthest; layers at
+    and beyond a pixel's ``count`` are padding (-1, +inf, 0). Front and back faces
+    are both kept (no culling). Images are row 0 at the top; arrays are read-only.
+
+    Attributes
+    ----------
+    surface_id, face_id, primitive_id : (L, H, W) int64
+        As in :class:`Fragments`, per layer, -1 in padding.
+    barycentric : (L, H, W, 3) float64
+    depth : (L, H, W) float64
+        NDC z, non-decreasing along the layer axis, +inf in padding.
+    front_facing : (L, H, W) bool
+    count : (H, W) int64
+        Fragments per pixel (the layer count); 0 where nothing covers the pixel.
+    perspective_correct : bool
+    screen : ScreenTriangles
+    """
+
+    surface_id: np.ndarray
+    face_id: np.ndarray
+    barycentric: np.ndarray
+    depth: np.ndarray
+    front_facing: np.ndarray
+    primitive_id: np.ndarray
+    count: np.ndarray
+    perspective_correct: bool
+    screen: ScreenTriangles
+
+    def __post_init__(self):
+        _freeze(self)
+
+    @property
+    def n_layers(self) -> int:
+        """L, the largest number of fragments at any pixel (0 for an empty picture)."""
+        return self.face_id.shape[0]
+
+    @property
+    def size(self) -> tuple[int, int]:
+        """(W, H) in pixels."""
+        height, width = self.count.shape
+        return width, height
+
+    @property
+    def coverage(self) -> np.ndarray:
+        """(L, H, W) bool, layers that hold a fragment (``layer < count``)."""
+        return self.face_id >= 0
+
+    def layer(self, index: int) -> Fragments:
+        """Layer ``index`` as a :class:`Fragments` record (what the shading models read).
+
+        Parameters
+        ----------
+        index : int
+            0 (nearest) .. ``n_layers - 1``.
+
+        Returns
+        -------
+        Fragments
+            Pixels with fewer than ``index + 1`` fragments are uncovered in it.
+
+        Examples
+        --------
+        >>> from shadekit.raster import rasterize_layers
+        >>> from shadekit.scenes import default_scene
+        >>> layers = rasterize_layers(default_scene((40, 30)))
+        >>> layers.layer(0).face_id.shape, layers.n_layers >= 2
+        ((30, 40), True)
+        """
+        if not isinstance(index, (int, np.integer)) or isinstance(index, bool):
+            raise TypeError(f"index must be an int, got {index!r}")
+        if not 0 <= index < self.n_layers:
+            raise ValueError(f"index must be in [0, {self.n_layers}), got {index}")
+        face = self.face_id[index]
+        return Fragments(surface_id=self.surface_id[index], face_id=face, barycentric=self.barycentric[index],
+                         depth=self.depth[index], coverage=face >= 0, front_facing=self.front_facing[index],
+                         primitive_id=self.primitive_id[index], perspective_correct=self.perspective_correct,
+                         screen=self.screen)

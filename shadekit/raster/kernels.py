@@ -342,3 +342,134 @@ def resolve(X, Y, inv_w, triangles, clip_slot, clip_barycentric, source, primiti
             front[row, i] = area > 0
             face[row, i] = source[t]
     return barycentric, front, face
+
+
+# --------------------------------------------------------------------------- fragment lists
+# Transparency needs every fragment of a pixel, not only the nearest. The two kernels
+# below run draw_depth's band loop without the depth test: once to count fragments per
+# pixel, once to write them into a (layers, H, W) buffer, then each pixel's list is
+# sorted front to back. They sit in this module because they call its helpers.
+
+
+@kernel(parallel=True)
+def count_fragments(X, Y, triangles, band_start, band_triangles, width, height, band_height, fill_rule):
+    """How many triangles cover each pixel centre (every fragment, no depth test).
+
+    Same coverage rule as :func:`draw_depth` (edge functions, fill rule, zero-area
+    triangles skipped), so a pixel's count is the number of fragments OpenGL would
+    generate there.
+
+    Returns
+    -------
+    count : (H, W) int64, row 0 at the top
+    """
+    count = np.zeros((height, width), np.int64)
+    for band in prange(len(band_start) - 1):
+        row_lo = band * band_height
+        row_hi = min(height, row_lo + band_height) - 1
+        for k in range(band_start[band], band_start[band + 1]):
+            t = band_triangles[k]
+            a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
+            area = _edge(X[a], Y[a], X[b], Y[b], X[c], Y[c])
+            if area == 0:
+                continue
+            sign = 1 if area > 0 else -1
+            tie_a = _owns_ties(sign * (X[c] - X[b]), sign * (Y[c] - Y[b]), fill_rule)
+            tie_b = _owns_ties(sign * (X[a] - X[c]), sign * (Y[a] - Y[c]), fill_rule)
+            tie_c = _owns_ties(sign * (X[b] - X[a]), sign * (Y[b] - Y[a]), fill_rule)
+            i0, i1 = _centre_range(min(X[a], X[b], X[c]), max(X[a], X[b], X[c]), width)
+            j0, j1 = _centre_range(min(Y[a], Y[b], Y[c]), max(Y[a], Y[b], Y[c]), height)
+            for j in range(max(j0, row_lo), min(j1, row_hi) + 1):
+                py = SUBPIXEL * j + _HALF
+                px = SUBPIXEL * i0 + _HALF
+                wa = sign * _edge(X[b], Y[b], X[c], Y[c], px, py)
+                wb = sign * _edge(X[c], Y[c], X[a], Y[a], px, py)
+                wc = sign * _edge(X[a], Y[a], X[b], Y[b], px, py)
+                step_a = -sign * (Y[c] - Y[b]) * SUBPIXEL
+                step_b = -sign * (Y[a] - Y[c]) * SUBPIXEL
+                step_c = -sign * (Y[b] - Y[a]) * SUBPIXEL
+                row = height - 1 - j
+                for i in range(i0, i1 + 1):
+                    if wa + tie_a > 0 and wb + tie_b > 0 and wc + tie_c > 0:
+                        count[row, i] += 1
+                    wa += step_a
+                    wb += step_b
+                    wc += step_c
+    return count
+
+
+@kernel(parallel=True)
+def write_fragments(X, Y, Z, triangles, band_start, band_triangles, width, height, band_height, fill_rule,
+                    n_layers):
+    """Every fragment of every pixel, sorted front to back: ``(depth, primitive)`` per layer.
+
+    The loop of :func:`count_fragments` writing each fragment into the next free layer
+    of its pixel (triangles of a band are visited in draw order), then an insertion sort
+    of each pixel's list by depth (lists are short; insertion sort is stable). Of two
+    fragments at exactly equal depth the later-drawn one is put in front, the choice
+    OpenGL's ``GL_LEQUAL`` makes, so layer 0 is the z-buffer's winner.
+
+    Parameters
+    ----------
+    n_layers : int, at least the largest count of :func:`count_fragments`
+
+    Returns
+    -------
+    depth : (n_layers, H, W) float64, NDC z, +inf in unused layers
+    primitive : (n_layers, H, W) int64, row of ``triangles``, -1 in unused layers
+    count : (H, W) int64, fragments per pixel
+    """
+    depth = np.full((n_layers, height, width), np.inf)
+    primitive = np.full((n_layers, height, width), -1, np.int64)
+    count = np.zeros((height, width), np.int64)
+    for band in prange(len(band_start) - 1):
+        row_lo = band * band_height
+        row_hi = min(height, row_lo + band_height) - 1
+        for k in range(band_start[band], band_start[band + 1]):
+            t = band_triangles[k]
+            a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
+            area = _edge(X[a], Y[a], X[b], Y[b], X[c], Y[c])
+            if area == 0:
+                continue
+            sign = 1 if area > 0 else -1
+            tie_a = _owns_ties(sign * (X[c] - X[b]), sign * (Y[c] - Y[b]), fill_rule)
+            tie_b = _owns_ties(sign * (X[a] - X[c]), sign * (Y[a] - Y[c]), fill_rule)
+            tie_c = _owns_ties(sign * (X[b] - X[a]), sign * (Y[b] - Y[a]), fill_rule)
+            i0, i1 = _centre_range(min(X[a], X[b], X[c]), max(X[a], X[b], X[c]), width)
+            j0, j1 = _centre_range(min(Y[a], Y[b], Y[c]), max(Y[a], Y[b], Y[c]), height)
+            inv_area = 1.0 / abs(area)
+            for j in range(max(j0, row_lo), min(j1, row_hi) + 1):
+                py = SUBPIXEL * j + _HALF
+                px = SUBPIXEL * i0 + _HALF
+                wa = sign * _edge(X[b], Y[b], X[c], Y[c], px, py)
+                wb = sign * _edge(X[c], Y[c], X[a], Y[a], px, py)
+                wc = sign * _edge(X[a], Y[a], X[b], Y[b], px, py)
+                step_a = -sign * (Y[c] - Y[b]) * SUBPIXEL
+                step_b = -sign * (Y[a] - Y[c]) * SUBPIXEL
+                step_c = -sign * (Y[b] - Y[a]) * SUBPIXEL
+                row = height - 1 - j
+                for i in range(i0, i1 + 1):
+                    if wa + tie_a > 0 and wb + tie_b > 0 and wc + tie_c > 0:
+                        slot = count[row, i]
+                        if slot < n_layers:
+                            depth[slot, row, i] = (wa * Z[a] + wb * Z[b] + wc * Z[c]) * inv_area
+                            primitive[slot, row, i] = t
+                        count[row, i] = slot + 1
+                    wa += step_a
+                    wb += step_b
+                    wc += step_c
+        for row in range(height - 1 - row_hi, height - row_lo):
+            for i in range(width):
+                n = min(count[row, i], n_layers)
+                for s in range(1, n):
+                    z = depth[s, row, i]
+                    p = primitive[s, row, i]
+                    q = s - 1
+                    # `<=`: an equal-depth fragment drawn later moves in front (GL_LEQUAL).
+                    while q >= 0 and z <= depth[q, row, i]:
+                        depth[q + 1, row, i] = depth[q, row, i]
+                        primitive[q + 1, row, i] = primitive[q, row, i]
+                        q -= 1
+                    depth[q + 1, row, i] = z
+                    primitive[q + 1, row, i] = p
+    return depth, primitive, count

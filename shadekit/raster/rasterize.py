@@ -11,12 +11,15 @@ The stages, each a few lines here and a kernel in :mod:`shadekit.raster.kernels`
 4. rows are binned in bands and the bands rasterized in parallel (depth and triangle
    per pixel only), then the winner's barycentrics are resolved once per pixel.
 
-Transparency (a later pass) needs every fragment of a pixel in depth order, not just
-the nearest. The structure is ready for it: ``draw_depth`` is the only stage that
-keeps one fragment; a per-pixel list mode is the same band loop run twice (count
-fragments per pixel, prefix-sum the counts, write ``(depth, primitive)`` pairs into
-the slots, sort each pixel's slice by depth) followed by the same ``resolve`` on each
-entry. The record it returns would be ``Fragments`` with a leading layer axis.
+Transparency needs every fragment of a pixel in depth order, not just the nearest:
+:func:`rasterize_layers` is the per-pixel list mode. ``draw_depth`` is the only stage
+that keeps one fragment; the list mode runs the same band loop twice
+(``count_fragments``: fragments per pixel, whose maximum L sizes the buffer;
+``write_fragments``: ``(depth, primitive)`` pairs into each pixel's next free layer,
+then each pixel's list sorted by depth) and the same ``resolve`` on each layer. It
+returns :class:`LayeredFragments`, ``Fragments`` with a leading layer axis (memory
+L x H x W; a dense layout rather than a prefix-summed one, so each layer is an
+ordinary ``Fragments`` the shading models read unchanged).
 """
 
 from __future__ import annotations
@@ -24,10 +27,10 @@ from __future__ import annotations
 import numpy as np
 
 from shadekit.raster import kernels
-from shadekit.raster.fragments import Fragments, ScreenTriangles
+from shadekit.raster.fragments import Fragments, LayeredFragments, ScreenTriangles
 from shadekit.scene import Scene
 
-__all__ = ["rasterize", "project", "BAND_HEIGHT"]
+__all__ = ["rasterize", "rasterize_layers", "project", "BAND_HEIGHT"]
 
 #: Rows per parallel work item of the raster loop.
 BAND_HEIGHT = 16
@@ -121,6 +124,21 @@ def _screen_triangles(scene: Scene) -> ScreenTriangles:
     )
 
 
+def _surface_faces(screen: ScreenTriangles, face: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Scene-wide face ids (-1 = none) -> (surface index, face index in that surface)."""
+    covered = face >= 0
+    surface_id = np.where(covered, np.searchsorted(screen.face_offsets, face, side="right") - 1, -1)
+    face_id = np.where(covered, face - screen.face_offsets[np.maximum(surface_id, 0)], -1)
+    return surface_id, face_id
+
+
+def _check_arguments(scene, perspective_correct) -> None:
+    if not isinstance(scene, Scene):
+        raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
+    if not isinstance(perspective_correct, bool):
+        raise TypeError(f"perspective_correct must be a bool, got {perspective_correct!r}")
+
+
 def rasterize(scene: Scene, *, perspective_correct: bool = True) -> Fragments:
     """Rasterize every surface of ``scene`` with a z-buffer, as OpenGL (and so VTK) does.
 
@@ -154,10 +172,7 @@ def rasterize(scene: Scene, *, perspective_correct: bool = True) -> Fragments:
     >>> bool(abs(fragments.barycentric[fragments.coverage].sum(axis=-1) - 1).max() < 1e-12)
     True
     """
-    if not isinstance(scene, Scene):
-        raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
-    if not isinstance(perspective_correct, bool):
-        raise TypeError(f"perspective_correct must be a bool, got {perspective_correct!r}")
+    _check_arguments(scene, perspective_correct)
     width, height = scene.size
     screen = _screen_triangles(scene)
     X, Y = screen.window_x, screen.window_y
@@ -168,8 +183,61 @@ def rasterize(scene: Scene, *, perspective_correct: bool = True) -> Fragments:
                                                screen.clip_barycentric, screen.source_face, primitive,
                                                perspective_correct)
     coverage = face >= 0
-    surface_id = np.where(coverage, np.searchsorted(screen.face_offsets, face, side="right") - 1, -1)
-    face_id = np.where(coverage, face - screen.face_offsets[np.maximum(surface_id, 0)], -1)
+    surface_id, face_id = _surface_faces(screen, face)
     return Fragments(surface_id=surface_id, face_id=face_id, barycentric=barycentric, depth=depth,
                      coverage=coverage, front_facing=front & coverage, primitive_id=primitive,
                      perspective_correct=perspective_correct, screen=screen)
+
+
+def rasterize_layers(scene: Scene, *, perspective_correct: bool = True) -> LayeredFragments:
+    """Every fragment of every pixel, sorted by depth: the per-pixel list mode of :func:`rasterize`.
+
+    The same projection, clipping, fill rule and resolve as :func:`rasterize`, without
+    the depth test: each pixel keeps all the fragments OpenGL would generate there
+    (front and back faces), nearest first. Layer 0 equals ``rasterize(scene)``.
+    What transparency composites (:mod:`shadekit.transparency`).
+
+    Parameters
+    ----------
+    scene : Scene
+    perspective_correct : bool, keyword-only
+        As in :func:`rasterize`.
+
+    Returns
+    -------
+    LayeredFragments
+        (L, H, W) arrays, L the largest fragment count of any pixel, and the
+        per-pixel ``count``. Memory grows with L x H x W.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> from shadekit.scene import Camera, Scene, Surface
+    >>> sphere = Scene([Surface(pv.Sphere())], [], Camera((0, 0, 3)), size=(32, 32))
+    >>> layers = rasterize_layers(sphere)
+    >>> layers.n_layers, int(layers.count.max())  # a closed sphere: front and back
+    (2, 2)
+    >>> bool((layers.layer(0).face_id == rasterize(sphere).face_id).all())
+    True
+    """
+    _check_arguments(scene, perspective_correct)
+    width, height = scene.size
+    screen = _screen_triangles(scene)
+    X, Y = screen.window_x, screen.window_y
+    band_start, band_triangles = kernels.bin_rows(X, Y, screen.triangles, width, height, BAND_HEIGHT)
+    count = kernels.count_fragments(X, Y, screen.triangles, band_start, band_triangles, width, height, BAND_HEIGHT,
+                                    kernels.FILL_RULE)
+    n_layers = int(count.max()) if count.size else 0
+    depth, primitive, _ = kernels.write_fragments(X, Y, screen.depth, screen.triangles, band_start, band_triangles,
+                                                  width, height, BAND_HEIGHT, kernels.FILL_RULE, n_layers)
+    barycentric = np.zeros((n_layers, height, width, 3))
+    front = np.zeros((n_layers, height, width), bool)
+    face = np.full((n_layers, height, width), -1, np.int64)
+    for layer in range(n_layers):
+        barycentric[layer], front[layer], face[layer] = kernels.resolve(
+            X, Y, screen.inv_w, screen.triangles, screen.clip_slot, screen.clip_barycentric, screen.source_face,
+            primitive[layer], perspective_correct)
+    surface_id, face_id = _surface_faces(screen, face)
+    return LayeredFragments(surface_id=surface_id, face_id=face_id, barycentric=barycentric, depth=depth,
+                            front_facing=front & (face >= 0), primitive_id=primitive, count=count,
+                            perspective_correct=perspective_correct, screen=screen)

@@ -34,13 +34,17 @@ from shadekit import fields
 from shadekit._validate import as_choice
 from shadekit.lighting import Illumination, illuminate, view_vectors
 from shadekit.plan import plan as make_plan
-from shadekit.raster import Fragments, rasterize
+from shadekit.raster import Fragments, LayeredFragments, rasterize
 from shadekit.raster import illumination as compiled
 from shadekit.raster.scanline import scanline_interpolate
 from shadekit.scene import Scene
 from shadekit.shading.surface import sample_points, toward_viewer
 
 __all__ = ["Frame", "render", "shade_fragments", "MODELS"]
+
+#: Cell-data names of a transparent frame's extra fields (kt of the visible fragment,
+#: the background's share, fragments per pixel). To move to :mod:`shadekit.fields`.
+KT_FIELD, TRANSMITTANCE_FIELD, LAYER_COUNT_FIELD = "kt", "transmittance", "layer_count"
 
 #: Shading models :func:`render` knows.
 MODELS = ("flat", "gouraud", "phong")
@@ -60,7 +64,20 @@ class Frame:
         The terms of the local model (``rgb = ambient + diffuse + specular`` where
         covered), 0 where uncovered.
     fragments : Fragments
-        The z-buffer the picture was shaded from.
+        The z-buffer the picture was shaded from (for a transparent scene: the
+        nearest layer of ``layers``).
+    kt : (H, W) float64 or None
+        Transparent scenes only: the transmission of the visible (front) fragment,
+        1 where no surface covers the pixel. None for opaque scenes.
+    transmittance : (H, W) float64 or None
+        Transparent scenes only: the product of every fragment's kt, the share of the
+        background that shows through (``rgb = composited terms + transmittance * background``).
+    layer_count : (H, W) int64 or None
+        Transparent scenes only: fragments composited at each pixel.
+    layers : LayeredFragments or None
+        Transparent scenes only: every fragment of every pixel, front to back.
+    order : {"depth", "painter"} or None
+        Transparent scenes only: per-pixel depth order, or the painter's triangle order.
     """
 
     model: str
@@ -69,6 +86,16 @@ class Frame:
     diffuse: np.ndarray
     specular: np.ndarray
     fragments: Fragments
+    kt: np.ndarray | None = None
+    transmittance: np.ndarray | None = None
+    layer_count: np.ndarray | None = None
+    layers: LayeredFragments | None = None
+    order: str | None = None
+
+    @property
+    def transparent(self) -> bool:
+        """True when the picture was composited from every fragment (the scene transmits light)."""
+        return self.layers is not None
 
     @property
     def coverage(self) -> np.ndarray:
@@ -108,7 +135,8 @@ class Frame:
         so pixel centres are at half-integers and image row 0 is the top row, y = H - 1/2).
         Cell data: the model's colour (``flat_rgb``, ``gouraud_rgb`` or ``phong_rgb``,
         float64, active scalars), ``ambient``, ``diffuse``, ``specular``, and
-        ``coverage``, ``depth``, ``face_id``, ``surface_id``. Show it with
+        ``coverage``, ``depth``, ``face_id``, ``surface_id`` (of the visible fragment);
+        for a transparent scene also ``kt``, ``transmittance`` and ``layer_count``. Show it with
         ``rgb=True, lighting=False`` and a parallel camera with ``parallel_scale = H / 2``
         (ARCHITECTURE.md); the float colours display clipped to [0, 1].
 
@@ -134,6 +162,10 @@ class Frame:
         image.cell_data["depth"] = cells(self.depth)
         image.cell_data["face_id"] = cells(self.face_id)
         image.cell_data["surface_id"] = cells(self.surface_id)
+        if self.transparent:
+            image.cell_data[KT_FIELD] = cells(self.kt)
+            image.cell_data[TRANSMITTANCE_FIELD] = cells(self.transmittance)
+            image.cell_data[LAYER_COUNT_FIELD] = cells(self.layer_count)
         image.cell_data.active_scalars_name = fields.MODEL_FIELDS[self.model]
         return image
 
@@ -200,6 +232,13 @@ def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = Tr
     Frame
         ``frame.rgb`` (H, W, 3) float64 linear RGB, row 0 at the top;
         ``frame.to_uint8()`` is comparable with ``vtk_render(scene, "phong")``.
+        When the plan runs transparency (some material has kt > 0), every fragment
+        of each pixel is shaded and composited back to front with the course's
+        ``I = (1 - kt) I1 + kt I2`` (:func:`shadekit.transparency.render_transparent`,
+        depth order), and the frame carries ``kt``, ``transmittance`` and
+        ``layer_count``; light goes straight through (refraction is the ray-traced
+        :func:`shadekit.transparency.trace_refraction`). An opaque scene runs the
+        single z-buffer pass only.
 
     Examples
     --------
@@ -219,6 +258,13 @@ def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = Tr
         raise TypeError(f"scanline must be a bool, got {scanline!r}")
     if scanline and model != "gouraud":
         raise ValueError(f"scanline=True interpolates vertex colours and needs model='gouraud', got model={model!r}")
+    if make_plan(scene).runs("transparency"):
+        if scanline:
+            raise ValueError("scanline=True cannot composite transparent surfaces (it interpolates one fragment "
+                             "per pixel); use scanline=False for a scene with kt > 0")
+        from shadekit.transparency.composite import render_transparent  # transparency builds on this module
+
+        return render_transparent(scene, model, perspective_correct=perspective_correct)
     fragments = rasterize(scene, perspective_correct=True)
     if scanline:
         return _scanline_gouraud(scene, fragments)

@@ -1,0 +1,277 @@
+"""Ordered compositing of every fragment of a pixel: the course's linear and Kay transparency.
+
+A pixel whose visible surface is transparent gets ``I = (1 - kt1) I1 + kt1 I2``: its
+own colour ``I1`` (the full local model: ambient + diffuse + specular) weighted by
+``1 - kt1`` and what lies behind it, ``I2``, weighted by ``kt1``; ``I2`` is the same
+rule applied to the next fragment, down to an opaque fragment (kt = 0, where the
+recursion stops) or the background. Evaluated back to front this is a loop from the
+background over the pixel's fragments, farthest first, each one blended over the
+running colour: exactly OpenGL's ``a C_src + (1 - a) C_dst`` with ``a = 1 - kt``,
+what VTK's depth peeling converges to (ARCHITECTURE.md, "Translucency (measured)").
+
+Every fragment counts, front and back faces (back faces lit with the flipped
+normal, VTK's two-sided rule), so a closed transparent sphere shows its far side
+through its near side. Fragments come from :func:`shadekit.raster.rasterize_layers`
+and each layer is shaded by the ordinary :func:`shadekit.shading.fragment.shade_fragments`.
+
+Two orders:
+
+- ``"depth"``: each pixel's own fragments sorted by their depth. Correct for any
+  geometry, interpenetrating surfaces included.
+- ``"painter"``: the course's painter's algorithm: whole triangles sorted by the depth
+  of their centres (``(centroid - eye) · view direction``, what
+  ``vtkDepthSortPolyData`` computes), then drawn farthest first, each over the frame
+  buffer. Right while triangles do not overlap in depth; wrong where they
+  interpenetrate or where a large triangle's centre lies behind a small one it is in
+  front of (the pixels where the two orders differ show it).
+
+Colours are composited unclamped (a highlight above 1 stays above 1); VTK clamps each
+fragment to [0, 1] before blending, so keep comparison scenes unsaturated.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shadekit._validate import as_choice
+from shadekit.raster import LayeredFragments, rasterize, rasterize_layers
+from shadekit.scene import Scene
+from shadekit.shading.fragment import MODELS, Frame, shade_fragments
+from shadekit.transparency.kay import material_transmission, view_normal_z
+
+__all__ = ["ORDERS", "composite_layers", "fragment_transmission", "painter_keys", "render_transparent"]
+
+#: Compositing orders :func:`render_transparent` knows.
+ORDERS = ("depth", "painter")
+
+
+def composite_layers(colors, transmission, count, background) -> tuple[np.ndarray, np.ndarray]:
+    """Composite per-pixel fragment lists back to front with ``I = (1 - kt) I1 + kt I2``.
+
+    Parameters
+    ----------
+    colors : array_like, shape (L, H, W, C)
+        Each fragment's own colour (linear, any number C of channels), layer 0 the
+        front of the pixel's list, layer ``count - 1`` its back.
+    transmission : array_like, shape (L, H, W)
+        kt of each fragment, in [0, 1] (0 opaque, 1 invisible).
+    count : array_like of int, shape (H, W)
+        Fragments per pixel; layers at and beyond it are ignored.
+    background : array_like, shape (C,) or (H, W, C)
+        What lies behind everything (``I2`` of the farthest fragment).
+
+    Returns
+    -------
+    rgb : numpy.ndarray, shape (H, W, C)
+        The composited colour.
+    transmittance : numpy.ndarray, shape (H, W)
+        Product of the fragments' kt: the weight the background got.
+
+    Examples
+    --------
+    Two layers, a red one with kt = 0.5 over a green one with kt = 0.25, on blue:
+
+    >>> colors = np.array([[[[1.0, 0, 0]]], [[[0, 1.0, 0]]]])  # (2, 1, 1, 3)
+    >>> rgb, share = composite_layers(colors, [[[0.5]], [[0.25]]], [[2]], (0, 0, 1.0))
+    >>> rgb[0, 0].tolist(), share.tolist()
+    ([0.5, 0.375, 0.125], [[0.125]])
+    """
+    colors = np.asarray(colors, dtype=np.float64)
+    if colors.ndim != 4:
+        raise ValueError(f"colors must have shape (L, H, W, C), got {colors.shape}")
+    n_layers, height, width, channels = colors.shape
+    transmission = np.asarray(transmission, dtype=np.float64)
+    if transmission.shape != colors.shape[:3]:
+        raise ValueError(f"transmission must have shape {colors.shape[:3]} (L, H, W), got {transmission.shape}")
+    if np.any((transmission < 0) | (transmission > 1)):
+        raise ValueError("transmission must be in [0, 1] (0 opaque, 1 fully transparent)")
+    count = np.asarray(count)
+    if count.shape != (height, width) or not np.issubdtype(count.dtype, np.integer):
+        raise ValueError(f"count must be an integer array of shape {(height, width)}, got {count.dtype} {count.shape}")
+    if np.any((count < 0) | (count > n_layers)):
+        raise ValueError(f"count must be in [0, {n_layers}] (the number of layers)")
+    background = np.asarray(background, dtype=np.float64)
+    if background.shape not in ((channels,), (height, width, channels)):
+        raise ValueError(f"background must have shape ({channels},) or {(height, width, channels)}, "
+                         f"got {background.shape}")
+    rgb = np.broadcast_to(background, (height, width, channels)).copy()
+    transmittance = np.ones((height, width))
+    for layer in range(n_layers - 1, -1, -1):  # the recursion unrolled: farthest fragment first
+        present = layer < count
+        kt = transmission[layer][present]
+        rgb[present] = (1.0 - kt)[:, None] * colors[layer][present] + kt[:, None] * rgb[present]
+        transmittance[present] *= kt
+    return rgb, transmittance
+
+
+def fragment_transmission(scene: Scene, layers: LayeredFragments, model: str = "phong", *,
+                          barycentric=None) -> np.ndarray:
+    """kt of every fragment: its material's constant, or Kay's from the fragment's normal.
+
+    Kay's ``Nz`` is the view-space z of the normal the model shades with: the face
+    normal for ``"flat"``, the interpolated vertex normal (renormalised) otherwise,
+    the normal VTK's fragment shader has. A fragment whose interpolated normal
+    vanishes gets ``Nz = 0`` (kt_min).
+
+    Parameters
+    ----------
+    scene : Scene
+    layers : LayeredFragments
+        From ``rasterize_layers(scene)``.
+    model : {"flat", "gouraud", "phong"}
+    barycentric : array_like, shape (L, H, W, 3), optional, keyword-only
+        Weights to interpolate normals with instead of ``layers.barycentric``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (L, H, W)
+        kt in [0, 1]; 0 in padding layers.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> from shadekit.raster import rasterize_layers
+    >>> from shadekit.scene import Camera, Material, Scene, Surface
+    >>> glass = Material(kt_min=0.1, kt_max=0.9)
+    >>> scene = Scene([Surface(pv.Sphere(theta_resolution=32, phi_resolution=32), glass)], [],
+    ...               Camera((0, 0, 4)), size=(48, 48))
+    >>> kt = fragment_transmission(scene, rasterize_layers(scene))
+    >>> bool(kt[0, 24, 24] > 0.85 and kt[0][kt[0] > 0].min() < 0.5)  # clear centre, dense rim
+    True
+    """
+    as_choice(model, "model", MODELS)
+    weights_all = layers.barycentric if barycentric is None else np.asarray(barycentric, dtype=np.float64)
+    transmission = np.zeros(layers.face_id.shape)
+    view = scene.camera.view_matrix()
+    for index, surface in enumerate(scene.surfaces):
+        selected = layers.surface_id == index
+        if not selected.any():
+            continue
+        material = surface.material
+        if not material.kay:
+            transmission[selected] = material.kt
+            continue
+        faces = layers.face_id[selected]
+        prepared = surface.prepared
+        if model == "flat":
+            normals = prepared.face_normals[faces]
+        else:
+            corners = prepared.triangles[faces]
+            weights = weights_all[selected]
+            normals = np.einsum("pk,pkd->pd", weights, prepared.vertex_normals[corners])
+            length = np.linalg.norm(normals, axis=1, keepdims=True)
+            normals = np.divide(normals, length, out=np.zeros_like(normals), where=length > 0)
+        transmission[selected] = material_transmission(material, view_normal_z(normals, view))
+    return transmission
+
+
+def painter_keys(scene: Scene, layers: LayeredFragments) -> np.ndarray:
+    """Each fragment's painter's sort key: the depth of its whole triangle's centre.
+
+    ``(centroid - eye) · (focal_point - eye)``, vtkDepthSortPolyData's key (its
+    "parametric centre" mode; the centroid of the source face, also for triangles
+    clipping split). Larger is farther; a parallel camera sorts the same way.
+
+    Returns
+    -------
+    numpy.ndarray, shape (L, H, W)
+        +inf in padding layers.
+
+    Examples
+    --------
+    >>> from shadekit.raster import rasterize_layers
+    >>> from shadekit.scenes import default_scene
+    >>> scene = default_scene((40, 30))
+    >>> keys = painter_keys(scene, rasterize_layers(scene))
+    >>> bool(np.isfinite(keys[0]).any())
+    True
+    """
+    screen = layers.screen
+    points = np.concatenate([s.prepared.points for s in scene.surfaces])
+    centroids = points[screen.faces].mean(axis=1)
+    eye = np.asarray(scene.camera.position)
+    direction = np.subtract(scene.camera.focal_point, eye)
+    face_key = (centroids - eye) @ direction
+    primitive = layers.primitive_id
+    keys = np.full(primitive.shape, np.inf)
+    present = primitive >= 0
+    keys[present] = face_key[screen.source_face[primitive[present]]]
+    return keys
+
+
+def render_transparent(scene: Scene, model: str = "phong", *, order: str = "depth",
+                       perspective_correct: bool = True) -> Frame:
+    """Shade every fragment of every pixel and composite them back to front.
+
+    What :func:`shadekit.shading.fragment.render` does when the plan runs transparency;
+    callable directly for any scene (an opaque scene gives the z-buffer's picture, at
+    the cost of the fragment-list pass).
+
+    Parameters
+    ----------
+    scene : Scene
+    model : {"flat", "gouraud", "phong"}
+        The local model of each fragment (see :func:`~shadekit.shading.fragment.render`).
+    order : {"depth", "painter"}, keyword-only
+        Per-pixel depth order (correct), or the painter's order of triangle centres
+        (the course's variant; see the module docstring).
+    perspective_correct : bool, keyword-only
+        As in :func:`~shadekit.shading.fragment.render`.
+
+    Returns
+    -------
+    Frame
+        ``rgb`` (H, W, 3) the composited colour; ``ambient``, ``diffuse``,
+        ``specular`` composited with the same weights (the background contributes to
+        ``rgb`` only); ``kt`` of the visible fragment (the front of the list in
+        depth order, the last one painted in the painter's), ``transmittance``,
+        ``layer_count`` and ``layers``. ``fragments`` is the nearest layer.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> from shadekit.scene import Camera, DirectionalLight, Material, Scene, Surface
+    >>> glass = Surface(pv.Sphere(), Material(color=(0.2, 0.4, 0.9), kt=0.6))
+    >>> scene = Scene([glass], [DirectionalLight((0, 0, 1))], Camera((0, 0, 3)),
+    ...               size=(32, 32), background=(1, 1, 1))
+    >>> frame = render_transparent(scene)
+    >>> int(frame.layer_count.max()), float(frame.kt[16, 16]), round(float(frame.transmittance[16, 16]), 2)
+    (2, 0.6, 0.36)
+    """
+    if not isinstance(scene, Scene):
+        raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
+    if not isinstance(model, str):
+        raise TypeError(f"model must be a str, one of {MODELS}, got {model!r}")
+    as_choice(model, "model", MODELS)
+    if not isinstance(order, str):
+        raise TypeError(f"order must be a str, one of {ORDERS}, got {order!r}")
+    as_choice(order, "order", ORDERS)
+    if not isinstance(perspective_correct, bool):
+        raise TypeError(f"perspective_correct must be a bool, got {perspective_correct!r}")
+    layers = rasterize_layers(scene, perspective_correct=True)
+    screen_linear = None if perspective_correct else rasterize_layers(scene, perspective_correct=False).barycentric
+    width, height = scene.size
+    n_layers = layers.n_layers
+    terms = np.zeros((3, n_layers, height, width, 3))  # ambient, diffuse, specular per fragment
+    for layer in range(n_layers):
+        frame = shade_fragments(scene, layers.layer(layer), model,
+                                screen_barycentric=None if screen_linear is None else screen_linear[layer])
+        terms[0, layer], terms[1, layer], terms[2, layer] = frame.ambient, frame.diffuse, frame.specular
+    transmission = fragment_transmission(scene, layers, model, barycentric=screen_linear)
+    if order == "painter" and n_layers > 1:
+        # Nearest-painted first: sort each pixel's fragments by their triangle's key
+        # (ascending = nearest centre first); padding (+inf) stays at the back.
+        rank = np.argsort(painter_keys(scene, layers), axis=0, kind="stable")
+        transmission = np.take_along_axis(transmission, rank, axis=0)
+        terms = np.take_along_axis(terms, rank[None, ..., None], axis=1)
+    else:
+        rank = None
+    stacked = np.moveaxis(terms, 0, -2).reshape(n_layers, height, width, 9)  # one pass for the 3 terms
+    composited, transmittance = composite_layers(stacked, transmission, layers.count, np.zeros(9))
+    ambient, diffuse, specular = composited[..., 0:3], composited[..., 3:6], composited[..., 6:9]
+    rgb = ambient + diffuse + specular + transmittance[..., None] * np.asarray(scene.background)
+    front_kt = np.where(layers.count > 0, transmission[0] if n_layers else 1.0, 1.0)
+    return Frame(model=model, rgb=rgb, ambient=ambient, diffuse=diffuse, specular=specular,
+                 fragments=layers.layer(0) if n_layers else rasterize(scene),
+                 kt=front_kt, transmittance=transmittance, layer_count=layers.count.copy(), layers=layers,
+                 order=order)

@@ -1,0 +1,438 @@
+"""Refraction: a float64 ray-traced reference with Snell's law and total internal reflection.
+
+VTK cannot refract (no OSPRay in the wheel), and a rasterizer composites what lies on
+the incident ray. This module traces rays instead, so what is seen through a glass
+sphere is displaced as the course describes (``sin i / sin r = n2 / n1``). Rays are
+cast with the shadow package's BVH and watertight ray/triangle test
+(:func:`shadekit.shadows.rays.closest_hit`, float64) against the scene's own prepared
+triangles, so the geometry is exactly what the rasterizer draws.
+
+At every hit:
+
+- the local colour ``I1`` is the course's model (:func:`shadekit.lighting.illuminate`)
+  with ``V = -d`` (toward where the ray came from) and the normal the scene shades
+  with (interpolated vertex normals for ``"phong"``, face normals for ``"flat"``),
+  flipped to the side the ray arrives from (VTK's two-sided rule); no shadows;
+- ``kt`` is the material's (linear), or Kay's from the view-space ``|Nz|`` of that
+  normal, exactly as the rasterized compositing computes it;
+- the colour is ``I = (1 - kt) I1 + kt I2``, ``I2`` what the continuing ray sees
+  (transmission only: no Fresnel split, as in the course's model);
+- the continuing ray: unchanged (refractive index 1, or ``refract=False``: the
+  straight-through result, equal to the rasterized compositing), refracted by Snell's
+  law, or reflected where ``sin t > 1`` (total internal reflection).
+
+Inside / outside: a ray enters a surface when it meets the triangle's front (its
+winding normal, outward on closed surfaces prepared by shadekit), so going from
+index 1 into the material's ``n``; it leaves through a back face, from ``n`` to 1. The
+space outside every surface has index 1; nested refracting objects are not
+modelled (a ray inside one glass entering another takes ``n1 = 1``).
+
+Numerics (ARCHITECTURE.md, "Translucency (measured)"): everything is float64 (float32
+gives spurious total internal reflection at grazing entry); a continuing ray starts
+off the surface by :func:`shadekit.shadows.rays.ray_offset`, on the side it travels
+to (without it about half the inner rays re-hit their entry point), and every
+segment ignores hits closer than that offset, so a ray given with its origin on a
+surface does not hit that surface at ``t = 0``. Where interpolated normals bend a
+refracted ray back to the side it came from (grazing rays on a coarse mesh), or a
+reflected ray into the surface, the geometric normal is used instead.
+
+Recursion cap: a path that reaches ``max_depth`` hits has its last hit treated as
+opaque (its local colour gets the whole remaining weight) and is flagged in
+``capped``; rays trapped by repeated total internal reflection end this way.
+Measured on UV spheres of 24 to 128 segments (n = 1.5, 200 x 200 pixels, camera on
+the axis): with interpolated normals no ray is totally reflected and every path has
+at most 2 hits; with face normals the facets tilt exit angles past the critical
+angle (900 to 4164 total reflections) and 120 to 492 paths reach a cap of 8.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from shadekit._validate import as_choice
+from shadekit.lighting import illuminate
+from shadekit.plan import plan as make_plan
+from shadekit.scene import Scene
+from shadekit.shadows.rays import closest_hit, ray_offset, scene_bvh
+from shadekit.transparency.kay import material_transmission, view_normal_z
+
+__all__ = ["refract", "reflect", "primary_rays", "TracedRays", "TracedImage", "trace_rays", "trace_refraction",
+           "MAX_DEPTH"]
+
+#: Default cap on the number of surface hits along one path.
+MAX_DEPTH = 8
+
+
+def _freeze(record) -> None:
+    for f in fields(record):
+        value = getattr(record, f.name)
+        if isinstance(value, np.ndarray):
+            value.flags.writeable = False
+
+
+def _unit_rows(value, name: str) -> np.ndarray:
+    try:
+        array = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be an array of xyz vectors, got {type(value).__name__}") from None
+    if array.shape[-1:] != (3,):
+        raise ValueError(f"{name} must have shape (..., 3), got {array.shape}")
+    return array
+
+
+def reflect(directions, normals) -> np.ndarray:
+    """Mirror directions about normals: ``d - 2 (d · n) n``.
+
+    Parameters
+    ----------
+    directions : array_like, shape (..., 3)
+        Incoming ray directions (unit).
+    normals : array_like, shape (..., 3)
+        Unit normals (either side).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> reflect([0.6, 0, -0.8], [0, 0, 1]).tolist()
+    [0.6, 0.0, 0.8]
+    """
+    d = _unit_rows(directions, "directions")
+    n = _unit_rows(normals, "normals")
+    return d - 2.0 * np.sum(d * n, axis=-1, keepdims=True) * n
+
+
+def refract(directions, normals, eta) -> tuple[np.ndarray, np.ndarray]:
+    """Snell's law: the transmitted direction, and where total internal reflection happens.
+
+    With ``cos i = -d · n`` and ``eta = n1 / n2`` (index of the medium the ray leaves
+    over the one it enters), ``sin^2 t = eta^2 (1 - cos^2 i)``; the transmitted unit
+    direction is ``eta d + (eta cos i - cos t) n``, so ``sin i / sin t = n2 / n1``.
+
+    Parameters
+    ----------
+    directions : array_like, shape (..., 3)
+        Unit incoming directions.
+    normals : array_like, shape (..., 3)
+        Unit normals on the side the ray comes from (``d · n <= 0``).
+    eta : float or array_like, shape (...)
+        ``n1 / n2`` > 0.
+
+    Returns
+    -------
+    transmitted : numpy.ndarray, shape (..., 3)
+        Unit directions; where total internal reflection happens, the mirrored
+        direction :func:`reflect` gives (all the light is reflected).
+    total_internal : numpy.ndarray of bool, shape (...)
+        ``sin^2 t > 1``.
+
+    Examples
+    --------
+    Into glass (n = 1.5) at 30 degrees: ``sin t = sin 30 / 1.5``.
+
+    >>> d = [np.sin(np.radians(30)), 0, -np.cos(np.radians(30))]
+    >>> t, tir = refract(d, [0, 0, 1], 1 / 1.5)
+    >>> round(float(t[0]), 6), round(float(np.sin(np.radians(30))) / 1.5, 6), bool(tir)
+    (0.333333, 0.333333, False)
+    >>> bool(refract([0.8, 0, -0.6], [0, 0, 1], 1.5)[1])  # leaving glass at 53 degrees: reflected
+    True
+    """
+    d = _unit_rows(directions, "directions")
+    n = _unit_rows(normals, "normals")
+    eta = np.asarray(eta, dtype=np.float64)
+    if np.any(~(eta > 0)):
+        raise ValueError(f"eta must be > 0 (n1 / n2), got {eta!r}")
+    cos_i = np.clip(-np.sum(d * n, axis=-1), -1.0, 1.0)
+    sin2_t = eta * eta * np.maximum(0.0, 1.0 - cos_i * cos_i)
+    total_internal = sin2_t > 1.0
+    cos_t = np.sqrt(np.maximum(0.0, 1.0 - sin2_t))
+    transmitted = eta[..., None] * d + (eta * cos_i - cos_t)[..., None] * n
+    transmitted = np.where(total_internal[..., None], reflect(d, n), transmitted)
+    length = np.linalg.norm(transmitted, axis=-1, keepdims=True)
+    return transmitted / np.where(length > 0, length, 1.0), total_internal
+
+
+def primary_rays(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
+    """One ray per pixel centre, through the scene camera (VTK's matrices).
+
+    Returns
+    -------
+    origins, directions : numpy.ndarray, shape (H * W, 3)
+        World frame, rows in image order (row 0 at the top); origins on the near
+        plane, unit directions.
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> origins, directions = primary_rays(default_scene((4, 3)))
+    >>> origins.shape, bool(np.allclose(np.linalg.norm(directions, axis=1), 1))
+    ((12, 3), True)
+    """
+    if not isinstance(scene, Scene):
+        raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
+    width, height = scene.size
+    camera = scene.camera
+    matrix = camera.projection_matrix(scene.aspect, scene.clipping_range()) @ camera.view_matrix()
+    inverse = np.linalg.inv(matrix)
+    columns, rows = np.meshgrid(np.arange(width), np.arange(height))
+    x = (columns.ravel() + 0.5) / width * 2.0 - 1.0
+    y = 1.0 - (rows.ravel() + 0.5) / height * 2.0  # row 0 is the top of the picture
+    ends = []
+    for z in (-1.0, 1.0):
+        clip = np.stack([x, y, np.full_like(x, z), np.ones_like(x)], axis=1) @ inverse.T
+        ends.append(clip[:, :3] / clip[:, 3:])
+    near, far = ends
+    directions = far - near
+    return near, directions / np.linalg.norm(directions, axis=1, keepdims=True)
+
+
+@dataclass(frozen=True, eq=False)
+class TracedRays:
+    """What each traced path saw.
+
+    Attributes
+    ----------
+    rgb : (n, 3) float64
+        Linear colour, unclamped.
+    direction : (n, 3) float64
+        Unit direction of the path's last segment (the escaping ray, for paths that left the scene).
+    hits : (n,) int64
+        Surface hits along the path.
+    total_internal : (n,) int64
+        Total internal reflections along the path.
+    capped : (n,) bool
+        The path reached ``max_depth`` hits; its last hit was taken as opaque.
+    first_t : (n,) float64
+        Distance to the first hit (inf where the ray missed everything).
+    """
+
+    rgb: np.ndarray
+    direction: np.ndarray
+    hits: np.ndarray
+    total_internal: np.ndarray
+    capped: np.ndarray
+    first_t: np.ndarray
+
+    def __post_init__(self):
+        _freeze(self)
+
+
+def _hit_geometry(scene, bvh, triangle, barycentric, model):
+    """Geometric (winding) and shading normals at hits: (k, 3) each, unit (shading 0 where undefined)."""
+    geometric = bvh.face_normals[triangle]
+    if model == "flat":
+        return geometric, geometric.copy()
+    corners = bvh.triangles[triangle]
+    normals_all = np.concatenate([s.prepared.vertex_normals for s in scene.surfaces])
+    shading = np.einsum("pk,pkd->pd", barycentric, normals_all[corners])
+    length = np.linalg.norm(shading, axis=1, keepdims=True)
+    shading = np.divide(shading, length, out=geometric.copy(), where=length > 0)
+    return geometric, shading
+
+
+def trace_rays(scene: Scene, origins, directions, *, refraction: bool = True, max_depth: int = MAX_DEPTH,
+               model: str = "phong") -> TracedRays:
+    """Trace rays through the scene's transparent surfaces (see the module docstring).
+
+    Parameters
+    ----------
+    scene : Scene
+    origins : array_like, shape (n, 3)
+        World frame. An origin on a surface is fine (hits within the start offset are ignored).
+    directions : array_like, shape (n, 3)
+        Non-zero (normalised here).
+    refraction : bool, keyword-only
+        Bend rays at surfaces with a refractive index other than 1 (Snell); False
+        gives the straight-through result the rasterizer composites.
+    max_depth : int, keyword-only
+        Cap on surface hits per path, >= 1 (see the module docstring for the fallback).
+    model : {"phong", "flat"}, keyword-only
+        Normals for shading, Kay's kt and refraction: interpolated vertex normals or face normals.
+
+    Returns
+    -------
+    TracedRays
+
+    Examples
+    --------
+    A ray through the centre of a glass sphere goes straight on; one off-centre is bent:
+
+    >>> import pyvista as pv
+    >>> from shadekit.scene import Camera, Material, Surface
+    >>> glass = Material(kt=0.9, refractive_index=1.5)
+    >>> scene = Scene([Surface(pv.Sphere(theta_resolution=64, phi_resolution=64), glass)], [],
+    ...               Camera((0, 0, 3)), size=(8, 8))
+    >>> rays = trace_rays(scene, [[0, 0, 3], [0.2, 0, 3]], [[0, 0, -1], [0, 0, -1]])
+    >>> rays.hits.tolist(), (rays.direction[0].round(6) + 0.0).tolist(), bool(rays.direction[1, 0] < -0.1)
+    ([2, 2], [0.0, 0.0, -1.0], True)
+    """
+    if not isinstance(scene, Scene):
+        raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
+    if not isinstance(refraction, bool):
+        raise TypeError(f"refraction must be a bool, got {refraction!r}")
+    if not isinstance(max_depth, (int, np.integer)) or isinstance(max_depth, bool) or max_depth < 1:
+        raise ValueError(f"max_depth must be an integer >= 1, got {max_depth!r}")
+    as_choice(model, "model", ("phong", "flat"))
+    origins = _unit_rows(origins, "origins").reshape(-1, 3)
+    directions = _unit_rows(directions, "directions").reshape(-1, 3)
+    if origins.shape != directions.shape:
+        raise ValueError(f"directions must have the shape of origins {origins.shape}, got {directions.shape}")
+    length = np.linalg.norm(directions, axis=1)
+    if np.any(~(length > 0)) or not np.isfinite(origins).all():
+        raise ValueError("directions must be non-zero and origins finite")
+    n = len(origins)
+    bvh = scene_bvh(scene)
+    view = scene.camera.view_matrix()
+    plan = make_plan(scene)
+    background = np.asarray(scene.background, dtype=np.float64)
+    rgb = np.zeros((n, 3))
+    weight = np.ones(n)
+    position = origins.copy()
+    direction = directions / length[:, None]
+    hits = np.zeros(n, np.int64)
+    total_internal = np.zeros(n, np.int64)
+    capped = np.zeros(n, bool)
+    first_t = np.full(n, np.inf)
+    active = np.arange(n)
+    for depth in range(max_depth):
+        if active.size == 0:
+            break
+        o, d = position[active], direction[active]
+        # Hits closer than the start offset are the surface the segment starts on.
+        result = closest_hit(bvh, o, d, t_min=ray_offset(o, bvh.scale), t_max=np.inf)
+        if depth == 0:
+            first_t[active] = result.t
+        missed = ~result.hit
+        rgb[active[missed]] += weight[active[missed], None] * background
+        keep = np.flatnonzero(result.hit)
+        ray, o, d = active[keep], o[keep], d[keep]
+        triangle, bary = result.triangle[keep], result.barycentric[keep]
+        point = o + result.t[keep, None] * d
+        surface_index, _ = bvh.locate(triangle)
+        geometric, shading = _hit_geometry(scene, bvh, triangle, bary, model)
+        entering = np.sum(d * geometric, axis=1) < 0
+        toward = np.where(entering[:, None], geometric, -geometric)  # geometric normal facing the ray
+        shading = np.where(entering[:, None], shading, -shading)  # VTK's two-sided rule
+        hits[ray] += 1
+        last = depth == max_depth - 1
+        continuing = np.zeros(len(ray), bool)
+        new_direction = d.copy()
+        for index, surface in enumerate(scene.surfaces):
+            mine = np.flatnonzero(surface_index == index)
+            if mine.size == 0:
+                continue
+            material = surface.material
+            local = illuminate(point[mine], shading[mine], -d[mine], scene.lights, material, scene.ambient,
+                               terms=plan.surfaces[index].terms).rgb
+            kt = np.broadcast_to(material_transmission(material, view_normal_z(shading[mine], view)), mine.shape)
+            if last:  # the recursion cap: the last hit is opaque (see the module docstring)
+                kt = np.zeros(mine.shape)
+                capped[ray[mine]] = material.transparent
+            rgb[ray[mine]] += (weight[ray[mine]] * (1.0 - kt))[:, None] * local
+            weight[ray[mine]] *= kt
+            through = mine[kt > 0]
+            continuing[through] = True
+            if refraction and material.refracts and through.size:
+                index_ratio = np.where(entering[through], 1.0 / material.refractive_index,
+                                       material.refractive_index)
+                normal = shading[through]
+                # A shading normal facing away from the ray (grazing, coarse mesh): use the face's.
+                wrong_side = np.sum(d[through] * normal, axis=1) >= 0
+                normal[wrong_side] = toward[through][wrong_side]
+                bent, tir = refract(d[through], normal, index_ratio)
+                # The new ray must leave on the side it travels to; else use the geometric normal.
+                facing = np.sum(bent * toward[through], axis=1)
+                bad = np.where(tir, facing <= 0, facing >= 0)
+                if bad.any():
+                    bent[bad], tir[bad] = refract(d[through][bad], toward[through][bad], index_ratio[bad])
+                new_direction[through] = bent
+                total_internal[ray[through[tir]]] += 1
+        go = np.flatnonzero(continuing)
+        if go.size == 0:
+            active = np.zeros(0, np.int64)
+            break
+        reflected = np.sum(new_direction[go] * toward[go], axis=1) > 0
+        side = np.where(reflected[:, None], toward[go], -toward[go])
+        offset = ray_offset(point[go], bvh.scale)
+        position[ray[go]] = point[go] + offset[:, None] * side
+        direction[ray[go]] = new_direction[go]
+        active = ray[go]
+    return TracedRays(rgb=rgb, direction=direction, hits=hits, total_internal=total_internal, capped=capped,
+                      first_t=first_t)
+
+
+@dataclass(frozen=True, eq=False)
+class TracedImage:
+    """A ray-traced picture of a transparent scene.
+
+    Attributes
+    ----------
+    rgb : (H, W, 3) float64
+        Linear colour, row 0 at the top, unclamped.
+    hits, total_internal : (H, W) int64
+        Surface hits and total internal reflections along each pixel's path.
+    capped : (H, W) bool
+        Paths cut by the recursion cap.
+    coverage : (H, W) bool
+        The primary ray hit a surface.
+    refraction : bool
+        Whether rays were bent (False: the straight-through reference).
+    """
+
+    rgb: np.ndarray
+    hits: np.ndarray
+    total_internal: np.ndarray
+    capped: np.ndarray
+    coverage: np.ndarray
+    refraction: bool
+
+    def __post_init__(self):
+        _freeze(self)
+
+    def to_uint8(self) -> np.ndarray:
+        """(H, W, 3) uint8, rounded to nearest and saturated, as OpenGL writes colours."""
+        return np.clip(np.rint(self.rgb * 255.0), 0, 255).astype(np.uint8)
+
+
+def trace_refraction(scene: Scene, *, refraction: bool = True, max_depth: int = MAX_DEPTH,
+                     model: str = "phong") -> TracedImage:
+    """Ray-trace ``scene`` with refraction at its transparent surfaces: one ray per pixel centre.
+
+    Parameters
+    ----------
+    scene : Scene
+    refraction : bool, keyword-only
+        False traces the same rays straight through (what the rasterized compositing
+        shows), for a side-by-side view of the distortion.
+    max_depth : int, keyword-only
+        Cap on surface hits per path (see the module docstring).
+    model : {"phong", "flat"}, keyword-only
+
+    Returns
+    -------
+    TracedImage
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> from shadekit.scene import Camera, DirectionalLight, Material, Surface
+    >>> glass = Surface(pv.Sphere(), Material(kt=0.8, refractive_index=1.5))
+    >>> scene = Scene([glass], [DirectionalLight((0, 0, 1))], Camera((0, 0, 3)), size=(24, 24))
+    >>> image = trace_refraction(scene)
+    >>> image.rgb.shape, int(image.hits.max()), bool(image.capped.any())
+    ((24, 24, 3), 2, False)
+    """
+    origins, directions = primary_rays(scene)
+    traced = trace_rays(scene, origins, directions, refraction=refraction, max_depth=max_depth, model=model)
+    width, height = scene.size
+
+    def image(values):
+        return values.reshape(height, width, *values.shape[1:])
+
+    return TracedImage(rgb=image(traced.rgb), hits=image(traced.hits), total_internal=image(traced.total_internal),
+                       capped=image(traced.capped), coverage=image(np.isfinite(traced.first_t)),
+                       refraction=refraction)
