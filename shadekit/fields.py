@@ -12,6 +12,14 @@ DIFFUSE = "diffuse"
 SPECULAR = "specular"
 #: Shadow flags (1 = shadowed from at least one light).
 SHADOW_MASK = "shadow_mask"
+#: Shadow-volume counts per pixel (number of volumes containing the visible point).
+SHADOW_COUNT = "shadow_count"
+#: Transmission coefficient of the visible fragment (linear or Kay), per pixel.
+KT = "kt"
+#: Product of (kt) over the layers in front of the background: how much of it shows.
+TRANSMITTANCE = "transmittance"
+#: Number of fragments (layers) composited at each pixel.
+LAYER_COUNT = "layer_count"
 #: Vertex normals used by the shading (point data, unit or 0 where undefined).
 NORMALS = "Normals"
 #: Face normals by winding (cell data).

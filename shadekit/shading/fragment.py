@@ -40,11 +40,11 @@ from shadekit.raster.scanline import scanline_interpolate
 from shadekit.scene import Scene
 from shadekit.shading.surface import sample_points, toward_viewer
 
-__all__ = ["Frame", "render", "shade_fragments", "MODELS"]
+__all__ = ["Frame", "fragment_positions", "render", "shade_fragments", "MODELS"]
 
 #: Cell-data names of a transparent frame's extra fields (kt of the visible fragment,
 #: the background's share, fragments per pixel). To move to :mod:`shadekit.fields`.
-KT_FIELD, TRANSMITTANCE_FIELD, LAYER_COUNT_FIELD = "kt", "transmittance", "layer_count"
+KT_FIELD, TRANSMITTANCE_FIELD, LAYER_COUNT_FIELD = fields.KT, fields.TRANSMITTANCE, fields.LAYER_COUNT
 
 #: Shading models :func:`render` knows.
 MODELS = ("flat", "gouraud", "phong")
@@ -78,6 +78,12 @@ class Frame:
         Transparent scenes only: every fragment of every pixel, front to back.
     order : {"depth", "painter"} or None
         Transparent scenes only: per-pixel depth order, or the painter's triangle order.
+    shadow_mask : (H, W) bool or None
+        Scenes whose plan runs shadows only: the visible point is shadowed from at
+        least one light (that light's diffuse and specular terms were dropped there).
+    shadow_count : (n_lights, H, W) int64 or None
+        The counting algorithm's count per light (``Scene.shadows`` picks z-pass,
+        z-fail or ray casting); 0 where uncovered.
     """
 
     model: str
@@ -91,6 +97,8 @@ class Frame:
     layer_count: np.ndarray | None = None
     layers: LayeredFragments | None = None
     order: str | None = None
+    shadow_mask: np.ndarray | None = None
+    shadow_count: np.ndarray | None = None
 
     @property
     def transparent(self) -> bool:
@@ -162,6 +170,9 @@ class Frame:
         image.cell_data["depth"] = cells(self.depth)
         image.cell_data["face_id"] = cells(self.face_id)
         image.cell_data["surface_id"] = cells(self.surface_id)
+        if self.shadow_mask is not None:
+            image.cell_data[fields.SHADOW_MASK] = cells(self.shadow_mask.astype(np.uint8))
+            image.cell_data[fields.SHADOW_COUNT] = cells(np.moveaxis(self.shadow_count, 0, -1))
         if self.transparent:
             image.cell_data[KT_FIELD] = cells(self.kt)
             image.cell_data[TRANSMITTANCE_FIELD] = cells(self.transmittance)
@@ -238,7 +249,11 @@ def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = Tr
         depth order), and the frame carries ``kt``, ``transmittance`` and
         ``layer_count``; light goes straight through (refraction is the ray-traced
         :func:`shadekit.transparency.trace_refraction`). An opaque scene runs the
-        single z-buffer pass only.
+        single z-buffer pass only. When the plan runs shadows (``Scene(shadows=...)``
+        and something can be shadowed), each light's diffuse and specular terms are
+        dropped where it is shadowed (ambient stays) and the frame carries
+        ``shadow_mask`` and ``shadow_count`` (:func:`shadekit.shadows.shaded.render_shadowed`).
+        Transparent scenes are composited without shadows.
 
     Examples
     --------
@@ -265,11 +280,51 @@ def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = Tr
         from shadekit.transparency.composite import render_transparent  # transparency builds on this module
 
         return render_transparent(scene, model, perspective_correct=perspective_correct)
+    if make_plan(scene).runs("shadows"):
+        if scanline:
+            raise ValueError("scanline=True is not combined with shadows; use scanline=False for Scene(shadows=...)")
+        from shadekit.shadows.shaded import render_shadowed  # shadows build on this module
+
+        return render_shadowed(scene, model, perspective_correct=perspective_correct)
     fragments = rasterize(scene, perspective_correct=True)
     if scanline:
         return _scanline_gouraud(scene, fragments)
     screen_linear = None if perspective_correct else rasterize(scene, perspective_correct=False).barycentric
     return shade_fragments(scene, fragments, model, screen_barycentric=screen_linear)
+
+
+def fragment_positions(scene: Scene, fragments: Fragments) -> np.ndarray:
+    """World position of each pixel's visible fragment, from its perspective-correct barycentrics.
+
+    Parameters
+    ----------
+    scene : Scene
+    fragments : Fragments
+        Perspective-correct (``rasterize(scene)``).
+
+    Returns
+    -------
+    numpy.ndarray, shape (H, W, 3)
+        World coordinates, NaN where uncovered.
+
+    Examples
+    --------
+    >>> from shadekit.raster import rasterize
+    >>> from shadekit.scenes import default_scene
+    >>> scene = default_scene((40, 30))
+    >>> positions = fragment_positions(scene, rasterize(scene))
+    >>> bool(np.isnan(positions[0, 0]).all()), bool(np.isfinite(positions[29, 20]).all())
+    (True, True)
+    """
+    if not fragments.perspective_correct:
+        raise ValueError("fragments must be perspective-correct: positions are where the fragment is")
+    height, width = fragments.face_id.shape
+    positions = np.full((height, width, 3), np.nan)
+    for index, surface in enumerate(scene.surfaces):
+        rows, cols = np.nonzero(fragments.surface_id == index)
+        corners = surface.prepared.points[surface.prepared.triangles[fragments.face_id[rows, cols]]]
+        positions[rows, cols] = np.einsum("ij,ijk->ik", fragments.barycentric[rows, cols], corners)
+    return positions
 
 
 def _scanline_gouraud(scene: Scene, fragments: Fragments) -> Frame:
