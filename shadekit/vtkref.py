@@ -24,7 +24,8 @@ from shadekit._validate import as_choice  # noqa: E402
 from shadekit.geometry.distance import point_triangle_distance  # noqa: E402
 from shadekit.scene import PointLight, Scene  # noqa: E402
 
-__all__ = ["VTKFidelityWarning", "vtk_render", "vtk_coverage", "render_fields", "scene_plotter", "to_display_uint8", "MAX_VTK_SHININESS"]
+__all__ = ["VTKFidelityWarning", "apply_material", "surface_actor", "surface_mesh", "fidelity_warnings", "screenshot", "vtk_light", "vtk_render",
+           "vtk_coverage", "render_fields", "scene_plotter", "to_display_uint8", "MAX_VTK_SHININESS"]
 
 #: VTK's shader caps the specular power here.
 MAX_VTK_SHININESS = 128.0
@@ -87,8 +88,20 @@ def scene_plotter(scene: Scene) -> pv.Plotter:
     return plotter
 
 
-def _screenshot(plotter: pv.Plotter, scene: Scene) -> np.ndarray:
-    """(H, W, 3) uint8, row 0 at the top; the clipping range is re-applied so nothing resets it."""
+def screenshot(plotter: pv.Plotter, scene: Scene) -> np.ndarray:
+    """Render ``plotter`` (from :func:`scene_plotter`) once and read its pixels, then close it.
+
+    Parameters
+    ----------
+    plotter : pyvista.Plotter
+    scene : Scene
+        Its clipping range is re-applied first, so nothing resets it.
+
+    Returns
+    -------
+    numpy.ndarray of uint8, shape (H, W, 3)
+        Row 0 at the top.
+    """
     plotter.renderer.ResetCameraClippingRange = lambda *args: None  # pyvista may call it
     plotter.camera.SetClippingRange(*scene.clipping_range())
     plotter.render()
@@ -97,7 +110,25 @@ def _screenshot(plotter: pv.Plotter, scene: Scene) -> np.ndarray:
     return np.ascontiguousarray(image[..., :3])
 
 
-def _vtk_light(light) -> vtk.vtkLight:
+def vtk_light(light) -> vtk.vtkLight:
+    """The VTK scene light that draws a shadekit light.
+
+    Parameters
+    ----------
+    light : DirectionalLight or PointLight
+
+    Returns
+    -------
+    vtk.vtkLight
+        A scene light; positional with a 180-degree cone (no spot) and the same
+        attenuation coefficients for a point light; colour and intensity as given.
+
+    Examples
+    --------
+    >>> from shadekit.scene import PointLight
+    >>> vtk_light(PointLight((0, 0, 2), attenuation=(1, 0.5, 0))).GetAttenuationValues()
+    (1.0, 0.5, 0.0)
+    """
     vtk_light = vtk.vtkLight()
     vtk_light.SetLightTypeToSceneLight()
     vtk_light.SetDiffuseColor(*light.color)
@@ -117,7 +148,20 @@ def _vtk_light(light) -> vtk.vtkLight:
     return vtk_light
 
 
-def _fidelity_warnings(scene: Scene) -> None:
+def fidelity_warnings(scene: Scene) -> None:
+    """Warn (:class:`VTKFidelityWarning`) about whatever in ``scene`` VTK cannot draw as shadekit computes it.
+
+    Blinn highlights, shininess above 128, a clamped attenuation that matters
+    somewhere on a surface, a parallel camera with highlights.
+
+    Parameters
+    ----------
+    scene : Scene
+
+    Returns
+    -------
+    None
+    """
     for surface in scene.surfaces:
         material = surface.material
         if any(material.ks):
@@ -139,6 +183,93 @@ def _fidelity_warnings(scene: Scene) -> None:
             if c1 + c2 * d + c3 * d * d < 1:
                 warnings.warn(f"point light at {light.position}: the clamp min(fat, 1) matters in this scene; "
                               "VTK draws the unclamped 1 / (c1 + c2 d + c3 d^2)", VTKFidelityWarning, stacklevel=3)
+
+
+def apply_material(prop: vtk.vtkProperty, material, ambient) -> None:
+    """Set a VTK property to draw ``material`` under the scene's ambient light ``ambient``.
+
+    VTK's ambient term is ``ka * ambient_color`` and never meets a light, so the
+    scene's Ia is folded into the ambient colour; per-channel coefficients become a
+    scalar coefficient (at most 1, VTK clamps it) times a colour; the specular power
+    is capped at 128 as VTK's shader does.
+
+    Parameters
+    ----------
+    prop : vtk.vtkProperty
+    material : Material
+    ambient : array_like, shape (3,)
+        The scene's Ia.
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> from shadekit.scene import Material
+    >>> prop = vtk.vtkProperty()
+    >>> apply_material(prop, Material(color=(1, 0.5, 0), kd=0.8), (1, 1, 1))
+    >>> round(prop.GetDiffuse(), 6), [round(c, 6) for c in prop.GetDiffuseColor()]
+    (0.8, [1.0, 0.5, 0.0])
+    """
+    ambient_coefficient, ambient_color = _scaled(np.multiply(ambient, material.ka_rgb))
+    diffuse, diffuse_color = _scaled(material.kd_rgb)
+    specular, specular_color = _scaled(material.ks_rgb)
+    prop.SetAmbient(ambient_coefficient)
+    prop.SetAmbientColor(*ambient_color)
+    prop.SetDiffuse(diffuse)
+    prop.SetDiffuseColor(*diffuse_color)
+    prop.SetSpecular(specular)
+    prop.SetSpecularColor(*specular_color)
+    prop.SetSpecularPower(min(material.shininess, MAX_VTK_SHININESS))
+
+
+def surface_mesh(surface, interpolation: str) -> pv.PolyData:
+    """The prepared mesh as VTK should get it: flat draws with the face normals, the others
+    with the vertex normals (``Normals``)."""
+    mesh = surface.prepared.to_polydata(carry_arrays=False)
+    if interpolation == "flat":
+        mesh.point_data.remove(fields.NORMALS)
+        mesh.cell_data.active_normals_name = fields.FACE_NORMALS
+    return mesh
+
+
+def surface_actor(surface, ambient, interpolation: str = "phong", *, mesh: pv.PolyData | None = None) -> vtk.vtkActor:
+    """A VTK actor that draws ``surface`` with its material and VTK's ``interpolation``.
+
+    Parameters
+    ----------
+    surface : Surface
+    ambient : array_like, shape (3,)
+        The scene's Ia (see :func:`apply_material`).
+    interpolation : {"flat", "gouraud", "phong"}
+    mesh : pyvista.PolyData, optional, keyword-only
+        What the mapper draws; default :func:`surface_mesh` (e.g. pass a depth-sorted copy).
+
+    Returns
+    -------
+    vtk.vtkActor
+        Scalar colouring off; add it to a renderer from :func:`scene_plotter`.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> from shadekit.scene import Material, Surface
+    >>> actor = surface_actor(Surface(pv.Sphere(), Material(kd=0.5)), (1, 1, 1), "flat")
+    >>> actor.GetProperty().GetInterpolationAsString(), actor.GetProperty().GetDiffuse()
+    ('Flat', 0.5)
+    """
+    as_choice(interpolation, "interpolation", ("flat", "gouraud", "phong"))
+    mapper = vtk.vtkPolyDataMapper()
+    mapper.SetInputData(surface_mesh(surface, interpolation) if mesh is None else mesh)
+    mapper.ScalarVisibilityOff()
+    actor = vtk.vtkActor()
+    actor.SetMapper(mapper)
+    prop = actor.GetProperty()
+    {"flat": prop.SetInterpolationToFlat, "gouraud": prop.SetInterpolationToGouraud,
+     "phong": prop.SetInterpolationToPhong}[interpolation]()
+    apply_material(prop, surface.material, ambient)
+    return actor
 
 
 def vtk_render(scene: Scene, interpolation: str = "phong") -> np.ndarray:
@@ -174,36 +305,13 @@ def vtk_render(scene: Scene, interpolation: str = "phong") -> np.ndarray:
     if not isinstance(scene, Scene):
         raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
     as_choice(interpolation, "interpolation", ("flat", "gouraud", "phong"))
-    _fidelity_warnings(scene)
+    fidelity_warnings(scene)
     plotter = scene_plotter(scene)
     for surface in scene.surfaces:
-        mesh = surface.prepared.to_polydata()
-        if interpolation == "flat":
-            mesh.point_data.remove(fields.NORMALS)
-            mesh.cell_data.active_normals_name = fields.FACE_NORMALS
-        mapper = vtk.vtkPolyDataMapper()
-        mapper.SetInputData(mesh)
-        mapper.ScalarVisibilityOff()
-        actor = vtk.vtkActor()
-        actor.SetMapper(mapper)
-        prop = actor.GetProperty()
-        {"flat": prop.SetInterpolationToFlat, "gouraud": prop.SetInterpolationToGouraud,
-         "phong": prop.SetInterpolationToPhong}[interpolation]()
-        material = surface.material
-        ambient, ambient_color = _scaled(np.multiply(scene.ambient, material.ka_rgb))
-        diffuse, diffuse_color = _scaled(material.kd_rgb)
-        specular, specular_color = _scaled(material.ks_rgb)
-        prop.SetAmbient(ambient)
-        prop.SetAmbientColor(*ambient_color)
-        prop.SetDiffuse(diffuse)
-        prop.SetDiffuseColor(*diffuse_color)
-        prop.SetSpecular(specular)
-        prop.SetSpecularColor(*specular_color)
-        prop.SetSpecularPower(min(material.shininess, MAX_VTK_SHININESS))
-        plotter.renderer.AddActor(actor)
+        plotter.renderer.AddActor(surface_actor(surface, scene.ambient, interpolation))
     for light in scene.lights:
-        plotter.renderer.AddLight(_vtk_light(light))
-    return _screenshot(plotter, scene)
+        plotter.renderer.AddLight(vtk_light(light))
+    return screenshot(plotter, scene)
 
 
 def to_display_uint8(rgb) -> np.ndarray:
@@ -277,7 +385,7 @@ def render_fields(scene: Scene, meshes, field: str) -> np.ndarray:
         actor.GetProperty().LightingOff()
         actor.GetProperty().SetInterpolationToGouraud()
         plotter.renderer.AddActor(actor)
-    return _screenshot(plotter, scene)
+    return screenshot(plotter, scene)
 
 
 def vtk_coverage(scene: Scene) -> np.ndarray:
@@ -310,4 +418,5 @@ def vtk_coverage(scene: Scene) -> np.ndarray:
         actor.GetProperty().LightingOff()
         actor.GetProperty().SetColor(1.0, 1.0, 1.0)
         plotter.renderer.AddActor(actor)
-    return _screenshot(plotter, scene).max(axis=-1) > 127
+    return screenshot(plotter, scene).max(axis=-1) > 127
+

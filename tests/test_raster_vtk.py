@@ -10,7 +10,7 @@ import vtk
 from shadekit.raster import rasterize
 from shadekit.scene import Camera, Material, Scene, Surface
 from shadekit.scenes import default_scene, mesh_scene
-from shadekit.vtkref import _screenshot, scene_plotter
+from shadekit.vtkref import screenshot, scene_plotter
 
 from conftest import mesh_path
 
@@ -35,7 +35,7 @@ def vtk_face_ids(scene: Scene) -> np.ndarray:
         actor.SetMapper(mapper)
         actor.GetProperty().LightingOff()
         plotter.renderer.AddActor(actor)
-    image = _screenshot(plotter, scene).astype(np.int64)
+    image = screenshot(plotter, scene).astype(np.int64)
     return image[..., 0] + (image[..., 1] << 8) + (image[..., 2] << 16) - 1
 
 

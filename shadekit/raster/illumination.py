@@ -18,7 +18,7 @@ import numpy as np
 from numba import prange
 
 from shadekit.lighting.model import SPECULAR_CUTOFF
-from shadekit.raster._jit import kernel
+from shadekit._jit import kernel
 
 __all__ = ["illuminate_samples", "pack_lights", "pack_material"]
 

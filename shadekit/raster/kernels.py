@@ -24,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 from numba import prange
 
-from shadekit.raster._jit import kernel
+from shadekit._jit import kernel
 
 #: Sub-pixel grid: vertex window coordinates are rounded to multiples of 1 / SUBPIXEL.
 SUBPIXEL = 256

@@ -21,7 +21,7 @@ import math
 import numpy as np
 from numba import prange
 
-from shadekit.raster._jit import kernel
+from shadekit._jit import kernel
 from shadekit.raster.fragments import Fragments
 
 __all__ = ["scanline_interpolate", "corner_values"]

@@ -316,6 +316,10 @@ def fragment_positions(scene: Scene, fragments: Fragments) -> np.ndarray:
     >>> bool(np.isnan(positions[0, 0]).all()), bool(np.isfinite(positions[29, 20]).all())
     (True, True)
     """
+    if not isinstance(scene, Scene):
+        raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
+    if not isinstance(fragments, Fragments):
+        raise TypeError(f"fragments must be Fragments (from rasterize), got {type(fragments).__name__}")
     if not fragments.perspective_correct:
         raise ValueError("fragments must be perspective-correct: positions are where the fragment is")
     height, width = fragments.face_id.shape

@@ -38,7 +38,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 from numba import prange
 
-from shadekit.shadows._jit import kernel
+from shadekit._jit import kernel
 
 __all__ = [
     "BVH", "RayHits", "build_bvh", "scene_bvh", "closest_hit", "any_hit", "count_hits", "crossing_sum",

@@ -37,7 +37,7 @@ import vtk
 
 from shadekit._validate import as_choice
 from shadekit.scene import Material, Scene
-from shadekit.vtkref import MAX_VTK_SHININESS, _fidelity_warnings, _screenshot, _scaled, _vtk_light, scene_plotter
+from shadekit.vtkref import apply_material, fidelity_warnings, scene_plotter, screenshot, vtk_light
 
 __all__ = ["VTK_MODES", "vtk_translucent", "kay_shader_code", "default_peels"]
 
@@ -122,16 +122,7 @@ def _actor(scene: Scene, surface, interpolation: str, renderer, sort: bool) -> v
     {"flat": prop.SetInterpolationToFlat, "gouraud": prop.SetInterpolationToGouraud,
      "phong": prop.SetInterpolationToPhong}[interpolation]()
     material = surface.material
-    ambient, ambient_color = _scaled(np.multiply(scene.ambient, material.ka_rgb))
-    diffuse, diffuse_color = _scaled(material.kd_rgb)
-    specular, specular_color = _scaled(material.ks_rgb)
-    prop.SetAmbient(ambient)
-    prop.SetAmbientColor(*ambient_color)
-    prop.SetDiffuse(diffuse)
-    prop.SetDiffuseColor(*diffuse_color)
-    prop.SetSpecular(specular)
-    prop.SetSpecularColor(*specular_color)
-    prop.SetSpecularPower(min(material.shininess, MAX_VTK_SHININESS))
+    apply_material(prop, material, scene.ambient)
     if material.kay:
         if interpolation == "flat":
             raise ValueError("Kay's model in VTK needs interpolated normals: interpolation must be 'gouraud' or "
@@ -184,7 +175,7 @@ def vtk_translucent(scene: Scene, mode: str = "peeling", *, peels: int | None = 
             raise ValueError(f"peels must be an integer >= 1 (0 means zero peels in VTK), got {peels!r}")
         if mode != "peeling":
             raise ValueError(f"peels is only used by mode='peeling', got mode={mode!r}")
-    _fidelity_warnings(scene)
+    fidelity_warnings(scene)
     plotter = scene_plotter(scene)
     renderer = plotter.renderer
     if mode == "peeling":
@@ -195,5 +186,5 @@ def vtk_translucent(scene: Scene, mode: str = "peeling", *, peels: int | None = 
     for surface in scene.surfaces:
         renderer.AddActor(_actor(scene, surface, interpolation, renderer, sort=mode == "sorted"))
     for light in scene.lights:
-        renderer.AddLight(_vtk_light(light))
-    return _screenshot(plotter, scene)
+        renderer.AddLight(vtk_light(light))
+    return screenshot(plotter, scene)

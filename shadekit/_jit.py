@@ -6,6 +6,9 @@ overrides both (numba reads it itself). Where no location is writable numba refu
 the decoration ("no locator available") and the import would fail; shadekit then
 compiles without a disk cache instead (every process pays the compile time again,
 see ``benchmarks/bench_raster.py`` for how long that is).
+
+numba keys the cache on the kernel's own source file, so every kernel sits in one
+module with the jitted helpers it calls (``raster/kernels.py``, ``shadows/rays.py``, ...).
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ __all__ = ["kernel"]
 
 
 def kernel(*, parallel: bool = False):
-    """``numba.njit(cache=True, parallel=parallel)``, falling back to no disk cache."""
+    """``numba.njit(cache=True, parallel=parallel, nogil=True)``, falling back to no disk cache."""
 
     def decorate(function):
         try:

@@ -1,0 +1,99 @@
+"""
+Accuracy against time: flat, Gouraud and Phong on an ellipsoid
+==============================================================
+
+How much accuracy does each shading model buy for its time? shadekit tessellates an
+ellipsoid (semi-axes 1.5, 1.0, 0.7; not a sphere, on which Phong shading would be
+exact) at several levels, with the exact analytic normal at every vertex, renders it
+flat, Gouraud and Phong, and compares every pixel with an exact reference: the
+pixel's ray intersected with the analytic ellipsoid in float64 and the local model
+evaluated there with the analytic normal.
+
+This is a reduced sweep (five levels, a small image, one timed repeat) so that the
+script runs in seconds; ``shadekit bench accuracy --out DIR`` runs the full one
+(see ``docs/accuracy.md``).
+"""
+
+# %%
+# Run a reduced sweep
+# -------------------
+# ``run_accuracy_sweep`` writes ``accuracy.csv``, ``accuracy.json`` and
+# ``accuracy_vs_time.png`` into the output folder and returns the runs.
+import os
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pyvista  # noqa: E402
+
+from shadekit.bench.accuracy import accuracy_scene, reference_render, run_accuracy_sweep  # noqa: E402
+from shadekit.shading.fragment import render  # noqa: E402
+
+pyvista.OFF_SCREEN = True
+out_dir = Path(os.environ.get("SHADEKIT_GALLERY_OUT", "gallery_output"))
+out_dir.mkdir(parents=True, exist_ok=True)
+
+sweep = run_accuracy_sweep(out_dir, levels=(6, 12, 24, 48, 96), size=(320, 240), repeats=3, progress=False)
+print(sweep.table())
+
+# %%
+# Where the error is, at a coarse level
+# -------------------------------------
+# At 528 triangles flat shading shows its facets everywhere, Gouraud smears the
+# highlight over the facets around it (and loses its peak), Phong keeps the
+# highlight and errs a little along the facet edges: its interpolated unit normals
+# are not the ellipsoid's. The error (largest channel, linear RGB, on a log scale)
+# is shown over the pixels both pictures cover; grey marks silhouette pixels covered
+# by only one of them, which the statistics leave out.
+from matplotlib.colors import LogNorm  # noqa: E402
+
+size = (320, 240)
+scene = accuracy_scene(12, size=size)
+reference = reference_render(scene)
+frames = {model: render(scene, model) for model in ("flat", "gouraud", "phong")}
+names = {"flat": "flat", "gouraud": "Gouraud", "phong": "Phong"}
+
+
+def display(rgb):
+    """Linear RGB -> sRGB-encoded for the screen (display only; the errors are linear)."""
+    rgb = np.clip(rgb, 0, 1)
+    return np.where(rgb <= 0.0031308, 12.92 * rgb, 1.055 * rgb ** (1 / 2.4) - 0.055)
+
+
+figure, axes = plt.subplots(2, 4, figsize=(13, 5.6), layout="constrained")
+axes[0, 0].imshow(display(reference.rgb))
+axes[0, 0].set_title("exact reference (ray cast)")
+axes[1, 0].axis("off")
+axes[1, 0].text(0.0, 0.5, f"{len(scene.surfaces[0].prepared.triangles)} triangles, {size[0]}x{size[1]} px\n\n"
+                "below: |render - reference|,\nlargest channel, linear RGB\n\n"
+                "grey: silhouette pixels\ncovered by one picture only", va="center", fontsize=10)
+norm = LogNorm(vmin=1e-4, vmax=0.3)
+magma = plt.get_cmap("magma").with_extremes(bad="black")
+for column, (model, frame) in enumerate(frames.items(), start=1):
+    both = frame.coverage & reference.coverage
+    error = np.ma.masked_where(~both, np.maximum(np.abs(frame.rgb - reference.rgb).max(axis=-1), 1e-6))
+    silhouette = np.zeros(size[::-1] + (4,))
+    silhouette[frame.coverage ^ reference.coverage] = (0.6, 0.6, 0.6, 1.0)
+    run = next(r for r in sweep.runs if r.model == model and r.n_lat == 12)
+    axes[0, column].imshow(display(frame.rgb))
+    axes[0, column].set_title(names[model])
+    shown = axes[1, column].imshow(error, cmap=magma, norm=norm)
+    axes[1, column].imshow(silhouette)
+    axes[1, column].set_title(f"RMS {255 * run.rms:.2f} grey levels, {100 * run.delta_e_over_1:.1f} % with ΔE>1",
+                              fontsize=9)
+for axis in axes.ravel():
+    axis.set_xticks([])
+    axis.set_yticks([])
+figure.colorbar(shown, ax=axes[1, 1:], shrink=0.8, label="error (linear RGB; 1/255 = 0.0039)")
+figure.savefig(out_dir / "accuracy_error_maps.png", dpi=80)
+
+# %%
+# Error against time
+# ------------------
+# The figure ``run_accuracy_sweep`` wrote: RMS error against the median render time
+# (log-log), the share of visibly different pixels (CIEDE2000 ΔE > 1), and the RMS
+# error against the triangle count with first- and second-order slopes.
+print(f"wrote {sweep.figure_path}, {sweep.csv_path}, {sweep.json_path}")

@@ -1,0 +1,82 @@
+"""
+Shadow volumes, ray casting and VTK's shadow maps
+=================================================
+
+The same scenes shadowed three ways:
+
+- **shadow volumes (z-pass)**, the course's algorithm as shadekit runs it: silhouette
+  edges seen from the light, shadow polygons extruded from them, and a count of the
+  polygons each view ray crosses, started at the number of volumes that contain the
+  eye, on the rasterizer's visible points;
+- **ray casting**, the ground truth: camera rays find the visible points, one shadow
+  ray per pixel and light decides;
+- **VTK's shadow maps** (``Plotter.enable_shadows()``: exponential shadow mapping, a
+  1024 x 1024 depth map per light; a point light must become a spot light with a cone
+  below 90 degrees to cast any shadow). VTK's shadowed pixels are read off its
+  pictures: those that lost more than half of the light's diffuse + specular.
+
+For each scene: the three pictures, and where z-pass and VTK disagree with the ground
+truth (red: a shadow where there is none; blue: light where there should be
+shadow). The table gives the share of covered pixels each method misclassifies
+(counted where the light has something to remove: at least 12 grey levels) and each
+method's time for the whole picture and for its shadow stage alone (median of three
+runs after an untimed first run, which compiles numba's kernels). The scenes: a sphere
+and the Stanford bunny over a plane under a directional and a point light, then the
+hard cases: the viewer inside a shadow volume, a point light inside the view, light
+grazing the floor at 3 degrees, a sphere touching the floor, and a cube resting on the
+floor (coplanar faces) under two lights.
+"""
+
+# %%
+import json
+import os
+from pathlib import Path
+
+import pyvista as pv
+
+from shadekit.shadows.comparison import compare_shadows, format_table, shadow_scenes, shadow_table
+
+pv.OFF_SCREEN = True
+out = Path(os.environ.get("SHADEKIT_GALLERY_OUT", "gallery_output"))
+out.mkdir(parents=True, exist_ok=True)
+bunny_file = Path(__file__).resolve().parents[2].parent / "shared" / "meshes" / "stanford-bunny.obj"
+
+# %%
+# The scenes, 160 x 120 pixels (the figures draw each pixel as 2 x 2).
+bunny = pv.read(bunny_file) if bunny_file.is_file() else None
+if bunny is None:
+    print(f"stanford-bunny.obj not found in {bunny_file.parent}: the bunny scenes are left out")
+scenes = shadow_scenes((160, 120), bunny=bunny)
+
+# %%
+# Compare. VTK's fidelity warnings (here: no spot cone below 90 degrees holds the
+# scene when the light is among the surfaces) are kept in each comparison's notes.
+comparisons = []
+for name, scene in scenes.items():
+    comparison = compare_shadows(scene, name=name, repeats=3)
+    comparisons.append(comparison)
+    for note in comparison.notes:
+        print(f"{name}: {note}")
+
+# %%
+# The table, printed and written as JSON next to the pictures.
+rows = shadow_table(comparisons)
+print(format_table(rows))
+(out / "shadow_methods.json").write_text(json.dumps(
+    {"rows": rows, "scenes": [c.as_dict() for c in comparisons],
+     "definitions": {"misclassified_percent": "covered pixels (in all three methods) whose mask differs from the "
+                                              "ray-cast ground truth for some light whose unshadowed diffuse + "
+                                              "specular there is at least 12 grey levels (summed over RGB)",
+                     "misclassified_covered_percent": "the same over every covered pixel (not defined for VTK)",
+                     "image_seconds": "the whole shadowed picture, median of 3 runs after an untimed first run",
+                     "shadow_seconds": "the shadow stage alone (VTK: shadowed minus unshadowed render)"}},
+    indent=2))
+
+# %%
+# The figures: one per scene.
+for comparison in comparisons:
+    slug = comparison.name.replace(",", "").replace(" ", "_")
+    plotter = comparison.figure()
+    plotter.screenshot(out / f"shadow_methods_{slug}.png")
+    plotter.close()
+print(f"{len(comparisons)} figures and shadow_methods.json in {out}")
