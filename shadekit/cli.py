@@ -4,7 +4,9 @@
 flat / "Gouraud" / Phong beside shadekit's flat / Gouraud and writes the measured
 differences, the scene and the plan as JSON (next to the PNG unless ``--json`` says
 where). ``shadekit hexcone --out FILE.png`` draws the HSV hexcone and the HLS double
-hexcone.
+hexcone. ``shadekit bench accuracy [--out DIR]`` sweeps tessellation levels x
+{flat, Gouraud, Phong} against an exact ray-cast ellipsoid and writes CSV, JSON and
+the error-against-time figure.
 """
 
 from __future__ import annotations
@@ -27,6 +29,15 @@ def _parser() -> argparse.ArgumentParser:
     compare.add_argument("--size", nargs=2, type=int, metavar=("W", "H"), help="panel size in pixels")
     compare.add_argument("--weld", action="store_true", help="merge coincident points (texture seams)")
     compare.add_argument("--feature-angle", type=float, help="split vertices on creases sharper than this (degrees)")
+    bench = commands.add_parser("bench", help="accuracy against time")
+    bench_commands = bench.add_subparsers(dest="bench_command", required=True)
+    accuracy = bench_commands.add_parser(
+        "accuracy", help="flat / Gouraud / Phong error against an exact ray-cast ellipsoid, and their time")
+    accuracy.add_argument("--out", default="accuracy", help="folder for accuracy.csv, accuracy.json and the figure")
+    accuracy.add_argument("--levels", nargs="+", type=int, help="tessellation levels (segments around the ellipsoid)")
+    accuracy.add_argument("--size", nargs=2, type=int, metavar=("W", "H"), help="image size in pixels")
+    accuracy.add_argument("--repeats", type=int, help="timed calls per run (median reported)")
+    accuracy.add_argument("--no-progress", action="store_true", help="no progress bar")
     hexcone = commands.add_parser("hexcone", help="the HSV hexcone and the HLS double hexcone, side by side")
     hexcone.add_argument("--out", default="hexcone.png", help="figure path (PNG)")
     return parser
@@ -39,6 +50,18 @@ def _hexcone(args) -> int:
     out.parent.mkdir(parents=True, exist_ok=True)
     plot_hexcones(out)
     print(f"wrote {out}")
+    return 0
+
+
+def _bench_accuracy(args) -> int:
+    from shadekit.bench.accuracy import run_accuracy_sweep
+
+    options = {name: value for name, value in (("levels", tuple(args.levels) if args.levels else None),
+                                               ("size", tuple(args.size) if args.size else None),
+                                               ("repeats", args.repeats)) if value is not None}
+    sweep = run_accuracy_sweep(Path(args.out), progress=not args.no_progress, **options)
+    print(sweep.table())
+    print(f"wrote {sweep.csv_path}, {sweep.json_path} and {sweep.figure_path}")
     return 0
 
 
@@ -80,6 +103,8 @@ def main(argv: list[str] | None = None) -> int:
             return _compare(args)
         if args.command == "hexcone":
             return _hexcone(args)
+        if args.command == "bench":
+            return _bench_accuracy(args)
     except (ValueError, TypeError, OSError) as error:  # bad input: one line, not a traceback
         raise SystemExit(f"shadekit {args.command}: {error}") from None
     return 2  # pragma: no cover - argparse rejects unknown commands

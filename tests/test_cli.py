@@ -70,3 +70,11 @@ def test_hexcone_command_writes_the_figure(tmp_path):
     out = tmp_path / "hexcone.png"
     assert main(["hexcone", "--out", str(out)]) == 0
     assert out.stat().st_size > 20_000
+
+
+def test_bench_accuracy_command_writes_csv_json_and_figure(tmp_path, capsys):
+    out = tmp_path / "accuracy"
+    assert main(["bench", "accuracy", "--out", str(out), "--levels", "6", "12", "--size", "64", "48",
+                 "--repeats", "1", "--no-progress"]) == 0
+    assert {p.name for p in out.iterdir()} >= {"accuracy.csv", "accuracy.json", "accuracy_vs_time.png"}
+    assert "phong" in capsys.readouterr().out

@@ -5,7 +5,8 @@ Nothing is hidden: every change is counted in a :class:`PreparationReport`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, asdict
+from dataclasses import asdict, dataclass
+from functools import cached_property
 
 import numpy as np
 import pyvista as pv
@@ -99,9 +100,9 @@ class PreparedMesh:
     source_point: np.ndarray | None = None
     source: pv.PolyData | None = None
 
-    @property
+    @cached_property
     def face_centroids(self) -> np.ndarray:
-        """(m, 3) centroids, where the flat model takes L and V."""
+        """(m, 3) centroids, where the flat model takes L and V (computed once)."""
         return self.points[self.triangles].mean(axis=1)
 
     def to_polydata(self, *, carry_arrays: bool = True) -> pv.PolyData:
