@@ -18,15 +18,18 @@ import numba
 __all__ = ["kernel"]
 
 
-def kernel(*, parallel: bool = False):
+def kernel(*, parallel: bool = False, inline: bool = False):
     """``numba.njit(cache=True, parallel=parallel, nogil=True)``, falling back to no disk cache."""
+
+    # "always": numba inlines the helper's IR into its callers (small helpers inside hot loops).
+    mode = "always" if inline else "never"
 
     def decorate(function):
         try:
-            return numba.njit(cache=True, parallel=parallel, nogil=True)(function)
+            return numba.njit(cache=True, parallel=parallel, nogil=True, inline=mode)(function)
         except RuntimeError as error:  # numba: "cannot cache function ...: no locator available"
             if "locator" not in str(error):
                 raise
-            return numba.njit(cache=False, parallel=parallel, nogil=True)(function)
+            return numba.njit(cache=False, parallel=parallel, nogil=True, inline=mode)(function)
 
     return decorate

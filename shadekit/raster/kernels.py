@@ -60,6 +60,40 @@ def _centre_range(lo, hi, n):
     return max(first, 0), min(last, n - 1)
 
 
+@kernel(inline=True)
+def _triangle_setup(X, Y, a, b, c, width, height, fill_rule):
+    """What every raster loop needs of one screen triangle.
+
+    Returns ``(sign, tie_a, tie_b, tie_c, i0, i1, j0, j1, inv_area)``: the winding
+    (+1 counter-clockwise, -1 clockwise, 0 for zero area, which OpenGL does not draw),
+    the fill-rule offset of the edge opposite each vertex (edge k's function is vertex
+    k's weight), the range of pixel-centre columns and rows of the bounding box, and
+    ``1 / |twice the area|``.
+    """
+    area = _edge(X[a], Y[a], X[b], Y[b], X[c], Y[c])
+    if area == 0:
+        return 0, 0, 0, 0, 0, -1, 0, -1, 0.0
+    sign = 1 if area > 0 else -1
+    tie_a = _owns_ties(sign * (X[c] - X[b]), sign * (Y[c] - Y[b]), fill_rule)
+    tie_b = _owns_ties(sign * (X[a] - X[c]), sign * (Y[a] - Y[c]), fill_rule)
+    tie_c = _owns_ties(sign * (X[b] - X[a]), sign * (Y[b] - Y[a]), fill_rule)
+    i0, i1 = _centre_range(min(X[a], X[b], X[c]), max(X[a], X[b], X[c]), width)
+    j0, j1 = _centre_range(min(Y[a], Y[b], Y[c]), max(Y[a], Y[b], Y[c]), height)
+    return sign, tie_a, tie_b, tie_c, i0, i1, j0, j1, 1.0 / abs(area)
+
+
+@kernel(inline=True)
+def _row_start(X, Y, a, b, c, sign, i0, j):
+    """The three edge functions at pixel centre (i0, j) and their exact integer steps along the row."""
+    py = SUBPIXEL * j + _HALF
+    px = SUBPIXEL * i0 + _HALF
+    wa = sign * _edge(X[b], Y[b], X[c], Y[c], px, py)
+    wb = sign * _edge(X[c], Y[c], X[a], Y[a], px, py)
+    wc = sign * _edge(X[a], Y[a], X[b], Y[b], px, py)
+    return (wa, wb, wc, -sign * (Y[c] - Y[b]) * SUBPIXEL, -sign * (Y[a] - Y[c]) * SUBPIXEL,
+            -sign * (Y[b] - Y[a]) * SUBPIXEL)
+
+
 @kernel()
 def _plane_distance(plane, point):
     return plane[0] * point[0] + plane[1] * point[1] + plane[2] * point[2] + plane[3] * point[3]
@@ -261,27 +295,12 @@ def draw_depth(X, Y, Z, triangles, band_start, band_triangles, width, height, ba
         for k in range(band_start[band], band_start[band + 1]):
             t = band_triangles[k]
             a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
-            area = _edge(X[a], Y[a], X[b], Y[b], X[c], Y[c])
-            if area == 0:
+            sign, tie_a, tie_b, tie_c, i0, i1, j0, j1, inv_area = _triangle_setup(X, Y, a, b, c, width, height,
+                                                                               fill_rule)
+            if sign == 0:
                 continue  # zero area on screen: OpenGL draws nothing
-            sign = 1 if area > 0 else -1
-            # Edge k is the one opposite vertex k; its function is vertex k's weight.
-            tie_a = _owns_ties(sign * (X[c] - X[b]), sign * (Y[c] - Y[b]), fill_rule)
-            tie_b = _owns_ties(sign * (X[a] - X[c]), sign * (Y[a] - Y[c]), fill_rule)
-            tie_c = _owns_ties(sign * (X[b] - X[a]), sign * (Y[b] - Y[a]), fill_rule)
-            i0, i1 = _centre_range(min(X[a], X[b], X[c]), max(X[a], X[b], X[c]), width)
-            j0, j1 = _centre_range(min(Y[a], Y[b], Y[c]), max(Y[a], Y[b], Y[c]), height)
-            inv_area = 1.0 / abs(area)
             for j in range(max(j0, row_lo), min(j1, row_hi) + 1):
-                py = SUBPIXEL * j + _HALF
-                px = SUBPIXEL * i0 + _HALF
-                wa = sign * _edge(X[b], Y[b], X[c], Y[c], px, py)
-                wb = sign * _edge(X[c], Y[c], X[a], Y[a], px, py)
-                wc = sign * _edge(X[a], Y[a], X[b], Y[b], px, py)
-                # Exact integer steps of the edge functions along the row.
-                step_a = -sign * (Y[c] - Y[b]) * SUBPIXEL
-                step_b = -sign * (Y[a] - Y[c]) * SUBPIXEL
-                step_c = -sign * (Y[b] - Y[a]) * SUBPIXEL
+                wa, wb, wc, step_a, step_b, step_c = _row_start(X, Y, a, b, c, sign, i0, j)
                 row = height - 1 - j
                 for i in range(i0, i1 + 1):
                     if wa + tie_a > 0 and wb + tie_b > 0 and wc + tie_c > 0:
@@ -370,24 +389,12 @@ def count_fragments(X, Y, triangles, band_start, band_triangles, width, height, 
         for k in range(band_start[band], band_start[band + 1]):
             t = band_triangles[k]
             a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
-            area = _edge(X[a], Y[a], X[b], Y[b], X[c], Y[c])
-            if area == 0:
-                continue
-            sign = 1 if area > 0 else -1
-            tie_a = _owns_ties(sign * (X[c] - X[b]), sign * (Y[c] - Y[b]), fill_rule)
-            tie_b = _owns_ties(sign * (X[a] - X[c]), sign * (Y[a] - Y[c]), fill_rule)
-            tie_c = _owns_ties(sign * (X[b] - X[a]), sign * (Y[b] - Y[a]), fill_rule)
-            i0, i1 = _centre_range(min(X[a], X[b], X[c]), max(X[a], X[b], X[c]), width)
-            j0, j1 = _centre_range(min(Y[a], Y[b], Y[c]), max(Y[a], Y[b], Y[c]), height)
+            sign, tie_a, tie_b, tie_c, i0, i1, j0, j1, inv_area = _triangle_setup(X, Y, a, b, c, width, height,
+                                                                               fill_rule)
+            if sign == 0:
+                continue  # zero area on screen: OpenGL draws nothing
             for j in range(max(j0, row_lo), min(j1, row_hi) + 1):
-                py = SUBPIXEL * j + _HALF
-                px = SUBPIXEL * i0 + _HALF
-                wa = sign * _edge(X[b], Y[b], X[c], Y[c], px, py)
-                wb = sign * _edge(X[c], Y[c], X[a], Y[a], px, py)
-                wc = sign * _edge(X[a], Y[a], X[b], Y[b], px, py)
-                step_a = -sign * (Y[c] - Y[b]) * SUBPIXEL
-                step_b = -sign * (Y[a] - Y[c]) * SUBPIXEL
-                step_c = -sign * (Y[b] - Y[a]) * SUBPIXEL
+                wa, wb, wc, step_a, step_b, step_c = _row_start(X, Y, a, b, c, sign, i0, j)
                 row = height - 1 - j
                 for i in range(i0, i1 + 1):
                     if wa + tie_a > 0 and wb + tie_b > 0 and wc + tie_c > 0:
@@ -428,25 +435,12 @@ def write_fragments(X, Y, Z, triangles, band_start, band_triangles, width, heigh
         for k in range(band_start[band], band_start[band + 1]):
             t = band_triangles[k]
             a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
-            area = _edge(X[a], Y[a], X[b], Y[b], X[c], Y[c])
-            if area == 0:
-                continue
-            sign = 1 if area > 0 else -1
-            tie_a = _owns_ties(sign * (X[c] - X[b]), sign * (Y[c] - Y[b]), fill_rule)
-            tie_b = _owns_ties(sign * (X[a] - X[c]), sign * (Y[a] - Y[c]), fill_rule)
-            tie_c = _owns_ties(sign * (X[b] - X[a]), sign * (Y[b] - Y[a]), fill_rule)
-            i0, i1 = _centre_range(min(X[a], X[b], X[c]), max(X[a], X[b], X[c]), width)
-            j0, j1 = _centre_range(min(Y[a], Y[b], Y[c]), max(Y[a], Y[b], Y[c]), height)
-            inv_area = 1.0 / abs(area)
+            sign, tie_a, tie_b, tie_c, i0, i1, j0, j1, inv_area = _triangle_setup(X, Y, a, b, c, width, height,
+                                                                               fill_rule)
+            if sign == 0:
+                continue  # zero area on screen: OpenGL draws nothing
             for j in range(max(j0, row_lo), min(j1, row_hi) + 1):
-                py = SUBPIXEL * j + _HALF
-                px = SUBPIXEL * i0 + _HALF
-                wa = sign * _edge(X[b], Y[b], X[c], Y[c], px, py)
-                wb = sign * _edge(X[c], Y[c], X[a], Y[a], px, py)
-                wc = sign * _edge(X[a], Y[a], X[b], Y[b], px, py)
-                step_a = -sign * (Y[c] - Y[b]) * SUBPIXEL
-                step_b = -sign * (Y[a] - Y[c]) * SUBPIXEL
-                step_c = -sign * (Y[b] - Y[a]) * SUBPIXEL
+                wa, wb, wc, step_a, step_b, step_c = _row_start(X, Y, a, b, c, sign, i0, j)
                 row = height - 1 - j
                 for i in range(i0, i1 + 1):
                     if wa + tie_a > 0 and wb + tie_b > 0 and wc + tie_c > 0:

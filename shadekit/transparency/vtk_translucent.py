@@ -33,11 +33,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pyvista as pv
 import vtk
 
 from shadekit._validate import as_choice
 from shadekit.scene import Material, Scene
-from shadekit.vtkref import apply_material, fidelity_warnings, scene_plotter, screenshot, vtk_light
+from shadekit.vtkref import fidelity_warnings, scene_plotter, screenshot, surface_actor, surface_mesh, vtk_light
 
 __all__ = ["VTK_MODES", "vtk_translucent", "kay_shader_code", "default_peels"]
 
@@ -100,11 +101,7 @@ def default_peels(scene: Scene) -> int:
 
 
 def _actor(scene: Scene, surface, interpolation: str, renderer, sort: bool) -> vtk.vtkActor:
-    mesh = surface.prepared.to_polydata()
-    if interpolation == "flat":
-        mesh.point_data.remove("Normals")
-        mesh.cell_data.active_normals_name = "face_normals"
-    mapper = vtk.vtkOpenGLPolyDataMapper()
+    mesh = surface_mesh(surface, interpolation)
     if sort:
         sorter = vtk.vtkDepthSortPolyData()
         sorter.SetInputData(mesh)
@@ -112,17 +109,10 @@ def _actor(scene: Scene, surface, interpolation: str, renderer, sort: bool) -> v
         sorter.SetDirectionToBackToFront()
         sorter.SetDepthSortModeToParametricCenter()
         sorter.Update()
-        mapper.SetInputData(sorter.GetOutput())
-    else:
-        mapper.SetInputData(mesh)
-    mapper.ScalarVisibilityOff()
-    actor = vtk.vtkActor()
-    actor.SetMapper(mapper)
+        mesh = pv.wrap(sorter.GetOutput())
+    actor = surface_actor(surface, scene.ambient, interpolation, mesh=mesh)
     prop = actor.GetProperty()
-    {"flat": prop.SetInterpolationToFlat, "gouraud": prop.SetInterpolationToGouraud,
-     "phong": prop.SetInterpolationToPhong}[interpolation]()
     material = surface.material
-    apply_material(prop, material, scene.ambient)
     if material.kay:
         if interpolation == "flat":
             raise ValueError("Kay's model in VTK needs interpolated normals: interpolation must be 'gouraud' or "
