@@ -88,7 +88,20 @@ class Plan:
         return "\n".join(lines)
 
 
-def _surface_plan(name, material, scene: Scene) -> SurfacePlan:
+def _in_view(surface, scene: Scene) -> bool:
+    """False when the surface's bounding box lies wholly outside one plane of the view volume."""
+    x0, x1, y0, y1, z0, z1 = surface.mesh.bounds
+    corners = np.array([(x, y, z, 1.0) for x in (x0, x1) for y in (y0, y1) for z in (z0, z1)])
+    camera = scene.camera
+    clip = corners @ (camera.projection_matrix(scene.aspect, scene.clipping_range()) @ camera.view_matrix()).T
+    w = clip[:, 3]
+    for axis in range(3):
+        if np.all(clip[:, axis] > w) or np.all(clip[:, axis] < -w):
+            return False
+    return True
+
+
+def _surface_plan(name, material, scene: Scene, visible: bool = True) -> SurfacePlan:
     lights = scene.lights
     ka, kd, ks = (np.asarray(x) for x in (material.ka_rgb, material.kd_rgb, material.ks_rgb))
     lit = [light for light in lights if any(light.radiance)]
@@ -128,13 +141,15 @@ def _surface_plan(name, material, scene: Scene) -> SurfacePlan:
     else:
         decisions["constant_halfway"] = Decision(
             False, "H varies: a point light or a perspective viewer (V per point)")
-    if material.transparent:
+    if material.transparent and not visible:
+        decisions["transparency"] = Decision(False, "transmits light, but the surface is outside the view")
+    elif material.transparent:
         model = (f"Kay's model, kt from {material.kt_min:g} to {material.kt_max:g}, m = {material.kay_exponent:g}"
                  if material.kay else f"linear, kt = {material.kt:g}")
         decisions["transparency"] = Decision(True, f"the material transmits light ({model})")
     else:
         decisions["transparency"] = Decision(False, "opaque material (kt = 0)")
-    if material.refracts:
+    if material.refracts and visible:
         decisions["refraction"] = Decision(True, f"transparent with refractive index {material.refractive_index:g}")
     elif material.transparent:
         decisions["refraction"] = Decision(False, "refractive index 1: light passes straight through")
@@ -168,7 +183,8 @@ def plan(scene: Scene) -> Plan:
     if not isinstance(scene, Scene):
         raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
     names = _surface_names(scene)
-    surfaces = tuple(_surface_plan(name, s.material, scene) for name, s in zip(names, scene.surfaces))
+    surfaces = tuple(_surface_plan(name, s.material, scene, _in_view(s, scene) if s.material.transparent else True)
+                     for name, s in zip(names, scene.surfaces))
     notes = []
     if scene.camera.parallel:
         notes.append("parallel camera: V is constant (viewer at infinity); VTK still uses eye - P")
@@ -178,6 +194,9 @@ def plan(scene: Scene) -> Plan:
 def _shadow_decision(scene: Scene, surfaces) -> Decision:
     if scene.shadows is False:
         return Decision(False, "the scene does not ask for shadows (Scene(shadows=False))")
+    if any(s.decisions["transparency"].runs for s in surfaces):
+        return Decision(False, "asked for, but transparent surfaces are composited without shadows "
+                               "(shadows through transmitting surfaces are not modelled)")
     if not any(s.decisions["diffuse"].runs or s.decisions["specular"].runs for s in surfaces):
         return Decision(False, "no diffuse or specular term runs, so nothing a shadow removes")
     can_cast, reason = can_cast_shadows(scene)

@@ -84,6 +84,9 @@ class Material:
         set_(self, "kt", as_scalar(self.kt, "kt", minimum=0.0))
         if self.kt > 1:
             raise ValueError(f"kt must be in [0, 1], got {self.kt!r}")
+        if self.kt_min is not None and self.kt != 0:
+            raise ValueError(f"kt={self.kt!r} and Kay's kt_min/kt_max were both given; Kay's model sets kt from the "
+                             "normal, so give one or the other")
         if (self.kt_min is None) != (self.kt_max is None):
             raise ValueError(f"kt_min and kt_max must be given together for Kay's model, got kt_min={self.kt_min!r}, "
                              f"kt_max={self.kt_max!r}")
@@ -109,8 +112,8 @@ class Material:
 
     @property
     def transparent(self) -> bool:
-        """True when some light passes through: kt > 0, or Kay's model with kt_max > 0."""
-        return (self.kt_max or 0.0) > 0 if self.kay else self.kt > 0
+        """True when some light passes through: kt > 0, or Kay's model with kt_min or kt_max > 0."""
+        return max(self.kt_min, self.kt_max) > 0 if self.kay else self.kt > 0
 
     @property
     def refracts(self) -> bool:

@@ -149,3 +149,17 @@ def test_subtractive_mixing_facts():
     np.testing.assert_array_equal(cmy_to_rgb(c + m), BLUE)
     np.testing.assert_array_equal(cmy_to_rgb(m + y), RED)
     np.testing.assert_array_equal(cmy_to_rgb(c + m + y), BLACK)
+
+
+def test_a_grey_within_rounding_still_borrows_the_other_hue():
+    from shadekit.colors import interpolate
+
+    exact = interpolate([0.3, 0.3, 0.3], [1.0, 0.0, 0.0], 0.5, space="hsv")
+    rounded = interpolate([0.3, 0.3, 0.1 + 0.2], [1.0, 0.0, 0.0], 0.5, space="hsv")  # 0.1 + 0.2 != 0.3
+    np.testing.assert_allclose(rounded, exact, atol=1e-12)
+
+
+def test_infinite_hue_is_nan_without_warning():
+    from shadekit.colors import wrap_hue
+
+    assert np.isnan(wrap_hue([np.inf, -np.inf])).all()

@@ -165,3 +165,26 @@ def test_plan_shadows_only_where_asked_and_possible():
     assert not plan(dark).runs("shadows")
     with pytest.raises(ValueError, match="shadows"):
         Scene(base.surfaces, base.lights, base.camera, shadows="stencil")
+
+
+def test_plan_transparency_only_for_visible_transmitting_materials():
+    base = default_scene((40, 30))
+    glass = Material(kt=0.5)
+    seen = Scene([Surface(pv.Sphere(), glass)], base.lights, base.camera, size=base.size)
+    assert plan(seen).runs("transparency")
+    behind = Scene([Surface(pv.Sphere(center=(0, -20, 5)), glass), base.surfaces[1]], base.lights, base.camera,
+                   size=base.size)
+    decision = plan(behind).surfaces[0].decisions["transparency"]
+    assert not decision.runs and "outside the view" in decision.reason
+    inverted_kay = Material(kt_min=0.8, kt_max=0.0)
+    assert inverted_kay.transparent
+    with pytest.raises(ValueError, match="kt"):
+        Material(kt=0.3, kt_min=0.1, kt_max=0.9)
+
+
+def test_plan_says_shadows_do_not_run_with_transparency():
+    base = default_scene((40, 30))
+    scene = Scene([Surface(base.surfaces[0].mesh, Material(kt=0.5)), base.surfaces[1]], base.lights, base.camera,
+                  size=base.size, shadows=True)
+    decision = plan(scene).passes["shadows"]
+    assert not decision.runs and "transparent" in decision.reason

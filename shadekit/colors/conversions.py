@@ -92,8 +92,8 @@ def wrap_hue(hue):
     Notes
     -----
     ========== ==========================================
-    Domain     any real number (degrees), NaN
-    Range      [0, 360), NaN where the input is NaN
+    Domain     any real number (degrees), NaN, +-inf
+    Range      [0, 360), NaN where the input is NaN or infinite
     ========== ==========================================
 
     Examples
@@ -103,7 +103,8 @@ def wrap_hue(hue):
     [330.0, 0.0, 0.0, 0.0, 45.0]
     """
     hue = as_float_array(hue, "hue")
-    wrapped = np.mod(hue, 360)
+    with np.errstate(invalid="ignore"):  # an infinite hue has no angle: NaN, as documented
+        wrapped = np.mod(hue, 360)
     # np.mod(-1e-15, 360) rounds to 360.0: fold it back to 0.
     wrapped = np.where(wrapped >= 360, wrapped.dtype.type(0), wrapped)
     return wrapped

@@ -47,6 +47,12 @@ def _check_space(space, allowed, name="space") -> str:
     return space.lower()
 
 
+def _near_grey(rgb):
+    """True where max - min of the RGB channels is below 1e-12 of their size (grey up to rounding)."""
+    chroma = rgb.max(axis=-1) - rgb.min(axis=-1)
+    return chroma <= 1e-12 * np.maximum(np.abs(rgb).max(axis=-1), np.finfo(np.float64).tiny)
+
+
 def _shorter_arc(hue1, hue2):
     """Signed hue step from ``hue1`` to ``hue2`` along the shorter arc, in (-180, 180].
 
@@ -147,7 +153,10 @@ def interpolate(c1, c2, t, space: str = "rgb"):
     b = to_space(c2)
     blended = (1 - weight) * a + weight * b
     if space in ("hsv", "hls"):
-        start, step = _shorter_arc(a[..., 0], b[..., 0])
+        # A colour within rounding of grey has a meaningless hue (1e-16 of chroma can
+        # give any hue): treat it as grey so it borrows the other endpoint's hue.
+        start, step = _shorter_arc(np.where(_near_grey(c1), np.nan, a[..., 0]),
+                                   np.where(_near_grey(c2), np.nan, b[..., 0]))
         blended[..., 0] = wrap_hue(start + t * step)
     return np.broadcast_to(from_space(blended), shape + (3,)).copy()
 
