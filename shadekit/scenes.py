@@ -57,8 +57,8 @@ def mesh_scene(mesh: pv.DataSet, *, size: tuple[int, int] = (400, 400), weld: bo
     specular : bool
         Give the material a highlight (ks = 0.3) or none.
     point_light : bool
-        A point light near the camera (attenuation (1, 0, 0)) or a directional light
-        from the same side.
+        A point light near the camera (attenuation (0.5, 0.5 / d, 0), with d its distance
+        to the mesh's centre, so fat = 1 there) or a directional light from the same side.
 
     Returns
     -------
@@ -79,7 +79,10 @@ def mesh_scene(mesh: pv.DataSet, *, size: tuple[int, int] = (400, 400), weld: bo
     camera = Camera(position=tuple(center + distance * direction), focal_point=tuple(center), view_up=(0, 1, 0))
     material = Material(color=(0.9, 0.75, 0.55), ka=0.1, kd=0.65, ks=0.3 if specular else 0.0, shininess=25)
     to_light = np.array([0.6, 0.8, 1.0])
-    light = (PointLight(position=tuple(center + 1.5 * distance * to_light / np.linalg.norm(to_light)), clamp=False)
+    # Attenuated so that fat = 1 at the mesh's centre and falls off across it.
+    light_distance = 1.5 * distance
+    light = (PointLight(position=tuple(center + light_distance * to_light / np.linalg.norm(to_light)),
+                        attenuation=(0.5, 0.5 / light_distance, 0.0), clamp=False)
              if point_light else DirectionalLight(tuple(to_light)))
     surface = Surface(mesh, material, weld=weld, feature_angle=feature_angle, name="mesh")
     return Scene([surface], [light], camera, size=size)

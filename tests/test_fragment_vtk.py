@@ -7,7 +7,7 @@ import pytest
 import pyvista as pv
 
 from shadekit.scene import Camera, Material, PointLight, Scene, Surface
-from shadekit.scenes import mesh_scene
+from shadekit.scenes import default_scene, mesh_scene
 from shadekit.shading.fragment import render
 from shadekit.vtkref import vtk_render
 
@@ -15,14 +15,8 @@ from conftest import interior, mesh_path
 
 
 def sphere_over_plane(size=(240, 180)) -> Scene:
-    """A coarse sphere over a coarse plane, one attenuated point light, a perspective eye, a highlight."""
-    sphere = pv.Sphere(radius=1.0, theta_resolution=12, phi_resolution=8)
-    plane = pv.Plane(center=(0, 0, -1.0), i_size=7, j_size=7, i_resolution=3, j_resolution=3)
-    light = PointLight(position=(-1.5, 1.0, 2.5), attenuation=(1.0, 0.05, 0.0), clamp=False)
-    camera = Camera(position=(0.0, -7.0, 3.8), focal_point=(0.0, 0.0, -0.4), view_up=(0, 0, 1), view_angle=35)
-    return Scene([Surface(sphere, Material(color=(0.85, 0.35, 0.25), ka=0.1, kd=0.6, ks=0.3, shininess=30)),
-                  Surface(plane, Material(color=(0.55, 0.6, 0.7), ka=0.1, kd=0.5, ks=0.4, shininess=60))],
-                 [light], camera, size=size)
+    """The default scene: a coarse sphere over a coarse plane, one attenuated point light, a highlight."""
+    return default_scene(size)
 
 
 def agreement(scene: Scene) -> dict:
@@ -51,6 +45,7 @@ def test_phong_matches_vtk_on_sphere_over_plane():
 
 def test_phong_matches_vtk_on_the_bunny():
     scene = mesh_scene(pv.read(mesh_path("stanford-bunny")), size=(240, 240))
+    assert scene.lights[0].attenuates  # a point light with attenuation, as the issue asks
     result = agreement(scene)
     assert result["pixels"] > 5000
     assert result["highlight"] > 0.05 and result["peak"] < 1

@@ -105,8 +105,20 @@ def test_kay_agrees_with_the_vtk_shader_replacement():
     result = agreement(frame, peeled)
     # measured: max 2, mean 0.21, 99.8 % within 1 (5620 pixels)
     assert result["max"] <= 2 and result["mean"] <= 1, result
-    # Without the shader VTK would draw the vase opaque: the replacement is what agrees.
-    assert "1.0 - kt" in kay_shader_code(scene.surfaces[0].material)
+    # Without the replacement VTK has one opacity for the whole vase: the best constant
+    # (the vase's mean kt) is visibly off, so it is the per-fragment kt that agrees.
+    from shadekit.scene import Material, Scene, Surface
+
+    def with_kt(surface, kt):
+        m = surface.material
+        return Surface(surface.mesh, Material(color=m.color, ka=m.ka, kd=m.kd, ks=m.ks, shininess=m.shininess, kt=kt),
+                       normals=surface.normals, name=surface.name)
+
+    mean_kt = float(kt.mean())
+    constant = Scene([with_kt(scene.surfaces[0], mean_kt)] + list(scene.surfaces[1:]), scene.lights, scene.camera,
+                     ambient=scene.ambient, size=scene.size, background=scene.background)
+    without_shader = agreement(frame, vtk_translucent(constant, "peeling"))
+    assert without_shader["max"] > 2 * max(result["max"], 1), (without_shader, result)
 
 
 def test_peels_default_is_enough():
