@@ -401,7 +401,10 @@ class Scene:
         shadow volumes counted from the eye (``"zpass"``, with the number of volumes
         containing the eye as the initial count; ``True`` means this), counted from
         the point away from the eye (``"zfail"``), or exact shadow rays
-        (``"raycast"``). The planner still skips them where nothing can be shadowed.
+        (``"raycast"``); ``"stencil-zpass"`` and ``"stencil-zfail"`` rasterize the shadow
+        polygons onto the depth buffer and count fragments like a stencil buffer (the
+        course's algorithm as hardware runs it). The planner still skips them where
+        nothing can be shadowed.
 
     Examples
     --------
@@ -424,7 +427,7 @@ class Scene:
         if self.shadows is True:
             object.__setattr__(self, "shadows", "zpass")
         if self.shadows is not False:
-            as_choice(self.shadows, "shadows", ("zpass", "zfail", "raycast"))
+            as_choice(self.shadows, "shadows", ("zpass", "zfail", "raycast", "stencil-zpass", "stencil-zfail"))
         surfaces = (self.surfaces,) if isinstance(self.surfaces, Surface) else tuple(self.surfaces)
         if not surfaces:
             raise ValueError("surfaces must hold at least one Surface, got none")

@@ -16,13 +16,14 @@ from shadekit.shadows.rays import (BVH, RayHits, any_hit, build_bvh, closest_hit
                                    ray_offset, scene_bvh, shadow_rays)
 from shadekit.shadows.comparison import ShadowComparison, compare_shadows
 from shadekit.shadows.scenes import caster_over_plane
+from shadekit.shadows.stencil import StencilShadows, stencil_shadows
 from shadekit.shadows.vtk_shadows import VTKShadows, vtk_shadow_render, vtk_shadows
 from shadekit.shadows.volumes import (EdgeAdjacency, ShadowVolume, ShadowVolumeWarning, face_adjacency,
                                       light_facing, shadow_volume, shadow_volumes, silhouette_edges)
 
 __all__ = [
     "BVH", "EdgeAdjacency", "PixelShadows", "RayHits", "ShadowComparison", "ShadowVolume", "ShadowVolumeWarning",
-    "VTKShadows", "VisibleSurface", "compare_shadows", "vtk_shadow_render", "vtk_shadows",
+    "StencilShadows", "VTKShadows", "VisibleSurface", "stencil_shadows", "compare_shadows", "vtk_shadow_render", "vtk_shadows",
     "any_hit", "build_bvh", "can_cast_shadows", "caster_over_plane", "closest_hit", "count_hits", "crossing_sum",
     "face_adjacency", "is_convex", "light_facing", "pixel_shadows", "ray_offset", "scene_bvh", "shadow_rays",
     "shadow_volume", "shadow_volumes", "silhouette_edges", "vertex_shadow_mask", "visible_surface",

@@ -14,6 +14,7 @@ from shadekit.raster import rasterize
 from shadekit.scene import Scene
 from shadekit.shading.fragment import Frame, fragment_positions, shade_fragments
 from shadekit.shadows.masks import pixel_shadows
+from shadekit.shadows.stencil import stencil_shadows
 
 __all__ = ["render_shadowed"]
 
@@ -32,7 +33,9 @@ def render_shadowed(scene: Scene, model: str = "phong", *, perspective_correct: 
     scene : Scene
         ``scene.shadows`` picks the method: ``"zpass"`` (shadow volumes counted from
         the eye, started at the number of volumes containing it), ``"zfail"`` or
-        ``"raycast"`` (exact shadow rays); ``False`` is treated as ``"zpass"`` here.
+        ``"raycast"`` (exact shadow rays), ``"stencil-zpass"`` / ``"stencil-zfail"``
+        (shadow polygons rasterized and counted per pixel); ``False`` is treated as
+        ``"zpass"`` here.
     model : {"flat", "gouraud", "phong"}
     perspective_correct : bool, keyword-only
         As :func:`shadekit.render`.
@@ -54,7 +57,10 @@ def render_shadowed(scene: Scene, model: str = "phong", *, perspective_correct: 
     method = scene.shadows or "zpass"
     fragments = rasterize(scene, perspective_correct=True)
     screen_linear = None if perspective_correct else rasterize(scene, perspective_correct=False).barycentric
-    shadows = pixel_shadows(scene, fragment_positions(scene, fragments), fragments.coverage, method=method)
+    if method.startswith("stencil-"):
+        shadows = stencil_shadows(scene, method=method.removeprefix("stencil-"))
+    else:
+        shadows = pixel_shadows(scene, fragment_positions(scene, fragments), fragments.coverage, method=method)
     ambient_only = shade_fragments(_with_lights(scene, [], scene.ambient), fragments, model,
                                    screen_barycentric=screen_linear)
     diffuse = np.zeros_like(ambient_only.ambient)
