@@ -111,3 +111,13 @@ def test_double_hexcone_image_from_above_shows_light_colours(offscreen):
     red_pixel = image[60, 116]  # near (x = 0.95, y = 0): close to hue 0 at the rim
     expected = hls_to_rgb([0.0, 0.5 + 0.5 * (1 - 0.95), 1.0])
     np.testing.assert_allclose(red_pixel, expected, atol=0.05)
+
+
+def test_hexcone_figure_image_regression(verify_image_cache):
+    """The figure ``shadekit hexcone`` writes, small, off-screen, anti-aliasing off, against its baseline."""
+    from shadekit.colors.plots import plot_hexcones
+
+    plotter = plot_hexcones(window_size=(1200, 600))
+    plotter.disable_anti_aliasing()
+    plotter.render_window.SetMultiSamples(0)
+    plotter.show()

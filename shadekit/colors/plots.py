@@ -289,7 +289,9 @@ def plot_hexcones(filename=None, *, path_colours=DEFAULT_PATH_COLOURS, opacity: 
         plotter.subplot(0, column)
         plotter.set_background("white")
         _add_hexcone_scene(plotter, pv, model, (c1, c2), opacity)
-        plotter.add_text(title, font_size=13, color="black", position="upper_edge")
+        # Text sizes are in points: scale them with the window so titles fit any size.
+        plotter.add_text(title, font_size=max(6, round(13 * (window_size[0] / 1600) ** 1.5)), color="black",
+                         position="upper_edge")
         plotter.add_text(
             f"white tube: RGB path, black tube: {model.upper()} path\n"
             f"from ({c1[0]:g}, {c1[1]:g}, {c1[2]:g}) to ({c2[0]:g}, {c2[1]:g}, {c2[2]:g});"
