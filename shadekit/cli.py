@@ -6,7 +6,8 @@ differences, the scene and the plan as JSON (next to the PNG unless ``--json`` s
 where). ``shadekit hexcone --out FILE.png`` draws the HSV hexcone and the HLS double
 hexcone. ``shadekit bench accuracy [--out DIR]`` sweeps tessellation levels x
 {flat, Gouraud, Phong} against an exact ray-cast ellipsoid and writes CSV, JSON and
-the error-against-time figure.
+the error-against-time figure; ``shadekit bench transparency [--out DIR]`` does the same for
+ordered and painter's compositing and the refraction tracer.
 """
 
 from __future__ import annotations
@@ -38,6 +39,13 @@ def _parser() -> argparse.ArgumentParser:
     accuracy.add_argument("--size", nargs=2, type=int, metavar=("W", "H"), help="image size in pixels")
     accuracy.add_argument("--repeats", type=int, help="timed calls per run (median reported)")
     accuracy.add_argument("--no-progress", action="store_true", help="no progress bar")
+    transparency = bench_commands.add_parser(
+        "transparency", help="ordered / painter's compositing and refraction: error against exact references, time")
+    transparency.add_argument("--out", default="transparency", help="folder for the CSV, JSON and figure")
+    transparency.add_argument("--levels", nargs="+", type=int, help="sphere tessellation levels")
+    transparency.add_argument("--size", nargs=2, type=int, metavar=("W", "H"), help="image size in pixels")
+    transparency.add_argument("--repeats", type=int, help="timed calls per run (median reported)")
+    transparency.add_argument("--no-progress", action="store_true", help="no progress bar")
     hexcone = commands.add_parser("hexcone", help="the HSV hexcone and the HLS double hexcone, side by side")
     hexcone.add_argument("--out", default="hexcone.png", help="figure path (PNG)")
     return parser
@@ -53,13 +61,16 @@ def _hexcone(args) -> int:
     return 0
 
 
-def _bench_accuracy(args) -> int:
-    from shadekit.bench.accuracy import run_accuracy_sweep
+def _bench(args) -> int:
+    if args.bench_command == "transparency":
+        from shadekit.bench.transparency import run_transparency_sweep as run_sweep
+    else:
+        from shadekit.bench.accuracy import run_accuracy_sweep as run_sweep
 
     options = {name: value for name, value in (("levels", tuple(args.levels) if args.levels else None),
                                                ("size", tuple(args.size) if args.size else None),
                                                ("repeats", args.repeats)) if value is not None}
-    sweep = run_accuracy_sweep(Path(args.out), progress=not args.no_progress, **options)
+    sweep = run_sweep(Path(args.out), progress=not args.no_progress, **options)
     print(sweep.table())
     print(f"wrote {sweep.csv_path}, {sweep.json_path} and {sweep.figure_path}")
     return 0
@@ -104,7 +115,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "hexcone":
             return _hexcone(args)
         if args.command == "bench":
-            return _bench_accuracy(args)
+            return _bench(args)
     except (ValueError, TypeError, OSError) as error:  # bad input: one line, not a traceback
         raise SystemExit(f"shadekit {args.command}: {error}") from None
     return 2  # pragma: no cover - argparse rejects unknown commands

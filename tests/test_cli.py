@@ -78,3 +78,10 @@ def test_bench_accuracy_command_writes_csv_json_and_figure(tmp_path, capsys):
                  "--repeats", "1", "--no-progress"]) == 0
     assert {p.name for p in out.iterdir()} >= {"accuracy.csv", "accuracy.json", "accuracy_vs_time.png"}
     assert "phong" in capsys.readouterr().out
+
+
+def test_bench_transparency_command(tmp_path):
+    out = tmp_path / "transparency"
+    assert main(["bench", "transparency", "--out", str(out), "--levels", "8", "16", "--size", "64", "64",
+                 "--repeats", "1", "--no-progress"]) == 0
+    assert any(p.suffix == ".csv" for p in out.iterdir()) and any(p.suffix == ".png" for p in out.iterdir())
