@@ -9,6 +9,7 @@ scanline interpolator, an alternative to barycentric evaluation.
 """
 
 from shadekit.raster.fragments import Fragments, LayeredFragments, ScreenTriangles
-from shadekit.raster.rasterize import project, rasterize, rasterize_layers
+from shadekit.raster.rasterize import list_barycentric, project, rasterize, rasterize_layers
 
-__all__ = ["Fragments", "LayeredFragments", "ScreenTriangles", "project", "rasterize", "rasterize_layers"]
+__all__ = ["Fragments", "LayeredFragments", "ScreenTriangles", "list_barycentric", "project", "rasterize",
+           "rasterize_layers"]

@@ -3,10 +3,16 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
+from functools import cached_property
 
 import numpy as np
 
 __all__ = ["Fragments", "LayeredFragments", "ScreenTriangles"]
+
+
+def _read_only(array: np.ndarray) -> np.ndarray:
+    array.flags.writeable = False
+    return array
 
 
 def _freeze(record) -> None:
@@ -142,33 +148,46 @@ class Fragments:
 
 @dataclass(frozen=True, eq=False)
 class LayeredFragments:
-    """Every fragment of every pixel, front to back: the z-buffer with a leading layer axis.
+    """Every fragment of every pixel, front to back: per-pixel fragment lists stored flat.
 
-    Layer 0 is the nearest fragment of each pixel (the z-buffer's winner, equal-depth
-    ties resolved as ``GL_LEQUAL`` does), layer ``count - 1`` the farthest; layers at
-    and beyond a pixel's ``count`` are padding (-1, +inf, 0). Front and back faces
-    are both kept (no culling). Images are row 0 at the top; arrays are read-only.
+    Pixel p (row-major, row 0 at the top: ``p = row * W + column``) owns fragments
+    ``offsets[p]:offsets[p + 1]`` of the ``fragment_*`` arrays, nearest first (the
+    z-buffer's winner, equal-depth ties resolved as ``GL_LEQUAL`` does). Front and back
+    faces are both kept (no culling). Memory grows with the number of fragments, not
+    with the deepest pixel's count times the frame. All arrays are read-only.
+
+    The z-buffer-with-a-layer-axis view is built on first use: ``surface_id``,
+    ``face_id``, ``barycentric``, ``depth``, ``front_facing``, ``primitive_id`` and
+    ``coverage`` are (L, H, W[, 3]) arrays, L the largest count of any pixel, layers
+    at and beyond a pixel's ``count`` padding (-1, 0, +inf, False); :meth:`layer` builds
+    one layer only.
 
     Attributes
     ----------
-    surface_id, face_id, primitive_id : (L, H, W) int64
-        As in :class:`Fragments`, per layer, -1 in padding.
-    barycentric : (L, H, W, 3) float64
-    depth : (L, H, W) float64
-        NDC z, non-decreasing along the layer axis, +inf in padding.
-    front_facing : (L, H, W) bool
+    offsets : (H * W + 1,) int64
+        Prefix sum of ``count``: where each pixel's list starts (and the previous ends).
+    pixel : (n,) int64
+        Row-major pixel index of each fragment (non-decreasing).
+    fragment_surface_id, fragment_face_id, fragment_primitive_id : (n,) int64
+        As in :class:`Fragments`, per fragment.
+    fragment_barycentric : (n, 3) float64
+    fragment_depth : (n,) float64
+        NDC z, non-decreasing within each pixel's list.
+    fragment_front_facing : (n,) bool
     count : (H, W) int64
         Fragments per pixel (the layer count); 0 where nothing covers the pixel.
     perspective_correct : bool
     screen : ScreenTriangles
     """
 
-    surface_id: np.ndarray
-    face_id: np.ndarray
-    barycentric: np.ndarray
-    depth: np.ndarray
-    front_facing: np.ndarray
-    primitive_id: np.ndarray
+    offsets: np.ndarray
+    pixel: np.ndarray
+    fragment_surface_id: np.ndarray
+    fragment_face_id: np.ndarray
+    fragment_barycentric: np.ndarray
+    fragment_depth: np.ndarray
+    fragment_front_facing: np.ndarray
+    fragment_primitive_id: np.ndarray
     count: np.ndarray
     perspective_correct: bool
     screen: ScreenTriangles
@@ -179,13 +198,96 @@ class LayeredFragments:
     @property
     def n_layers(self) -> int:
         """L, the largest number of fragments at any pixel (0 for an empty picture)."""
-        return self.face_id.shape[0]
+        return int(self.count.max()) if self.count.size else 0
+
+    @property
+    def n_fragments(self) -> int:
+        """n, the number of fragments of all pixels."""
+        return len(self.pixel)
 
     @property
     def size(self) -> tuple[int, int]:
         """(W, H) in pixels."""
         height, width = self.count.shape
         return width, height
+
+    @cached_property
+    def layer_index(self) -> np.ndarray:
+        """(n,) int64, each fragment's position in its pixel's list (0 = nearest)."""
+        return _read_only(np.arange(len(self.pixel), dtype=np.int64) - self.offsets[self.pixel])
+
+    def to_layers(self, values, fill) -> np.ndarray:
+        """Per-fragment ``values`` laid out with a layer axis, ``fill`` in padding.
+
+        Parameters
+        ----------
+        values : array_like, shape (n, ...)
+            One row per fragment, in the lists' order.
+        fill : scalar
+            The value of padding layers.
+
+        Returns
+        -------
+        numpy.ndarray, shape (L, H, W, ...)
+
+        Examples
+        --------
+        >>> import pyvista as pv
+        >>> from shadekit.raster import rasterize_layers
+        >>> from shadekit.scene import Camera, Scene, Surface
+        >>> layers = rasterize_layers(Scene([Surface(pv.Sphere())], [], Camera((0, 0, 3)), size=(32, 32)))
+        >>> dense = layers.to_layers(layers.fragment_depth, np.inf)
+        >>> dense.shape, bool((dense == layers.depth).all())
+        ((2, 32, 32), True)
+        """
+        values = np.asarray(values)
+        if values.shape[:1] != self.pixel.shape:
+            raise ValueError(f"values must have one row per fragment ({self.n_fragments}), got shape {values.shape}")
+        width, height = self.size
+        out = np.full((self.n_layers, height * width, *values.shape[1:]), fill, dtype=values.dtype)
+        out[self.layer_index, self.pixel] = values
+        return out.reshape(self.n_layers, height, width, *values.shape[1:])
+
+    def from_layers(self, dense) -> np.ndarray:
+        """The inverse of :meth:`to_layers`: the (n, ...) rows of an (L, H, W, ...) array at the fragments."""
+        dense = np.asarray(dense)
+        width, height = self.size
+        if dense.shape[:3] != (self.n_layers, height, width):
+            raise ValueError(f"dense must have shape ({self.n_layers}, {height}, {width}, ...), got {dense.shape}")
+        return dense.reshape(self.n_layers, height * width, *dense.shape[3:])[self.layer_index, self.pixel]
+
+    def _dense(self, values, fill) -> np.ndarray:
+        return _read_only(self.to_layers(values, fill))
+
+    @cached_property
+    def surface_id(self) -> np.ndarray:
+        """(L, H, W) int64, -1 in padding (built on first use)."""
+        return self._dense(self.fragment_surface_id, -1)
+
+    @cached_property
+    def face_id(self) -> np.ndarray:
+        """(L, H, W) int64, -1 in padding (built on first use)."""
+        return self._dense(self.fragment_face_id, -1)
+
+    @cached_property
+    def primitive_id(self) -> np.ndarray:
+        """(L, H, W) int64, -1 in padding (built on first use)."""
+        return self._dense(self.fragment_primitive_id, -1)
+
+    @cached_property
+    def barycentric(self) -> np.ndarray:
+        """(L, H, W, 3) float64, 0 in padding (built on first use)."""
+        return self._dense(self.fragment_barycentric, 0.0)
+
+    @cached_property
+    def depth(self) -> np.ndarray:
+        """(L, H, W) float64, NDC z non-decreasing along the layer axis, +inf in padding (built on first use)."""
+        return self._dense(self.fragment_depth, np.inf)
+
+    @cached_property
+    def front_facing(self) -> np.ndarray:
+        """(L, H, W) bool, False in padding (built on first use)."""
+        return self._dense(self.fragment_front_facing, False)
 
     @property
     def coverage(self) -> np.ndarray:
@@ -217,8 +319,18 @@ class LayeredFragments:
             raise TypeError(f"index must be an int, got {index!r}")
         if not 0 <= index < self.n_layers:
             raise ValueError(f"index must be in [0, {self.n_layers}), got {index}")
-        face = self.face_id[index]
-        return Fragments(surface_id=self.surface_id[index], face_id=face, barycentric=self.barycentric[index],
-                         depth=self.depth[index], coverage=face >= 0, front_facing=self.front_facing[index],
-                         primitive_id=self.primitive_id[index], perspective_correct=self.perspective_correct,
-                         screen=self.screen)
+        width, height = self.size
+        present = np.flatnonzero(self.count.ravel() > index)
+        chosen = self.offsets[present] + index
+
+        def image(values, fill):
+            out = np.full((height * width, *values.shape[1:]), fill, dtype=values.dtype)
+            out[present] = values[chosen]
+            return out.reshape(height, width, *values.shape[1:])
+
+        face = image(self.fragment_face_id, -1)
+        return Fragments(surface_id=image(self.fragment_surface_id, -1), face_id=face,
+                         barycentric=image(self.fragment_barycentric, 0.0), depth=image(self.fragment_depth, np.inf),
+                         coverage=face >= 0, front_facing=image(self.fragment_front_facing, False),
+                         primitive_id=image(self.fragment_primitive_id, -1),
+                         perspective_correct=self.perspective_correct, screen=self.screen)

@@ -314,6 +314,34 @@ def draw_depth(X, Y, Z, triangles, band_start, band_triangles, width, height, ba
     return depth, primitive
 
 
+@kernel(inline=True)
+def _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t, px, py, perspective):
+    """Barycentrics of pixel centre (px, py) in triangle t's *source* triangle, and its winding.
+
+    The three exact edge functions divided by the area (screen-linear weights),
+    optionally made perspective-correct as OpenGL does (``b_k / w_k`` renormalised),
+    then a clipped sub-triangle's weights mapped back to its source triangle.
+    Returns ``(w0, w1, w2, counter_clockwise)``.
+    """
+    a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
+    area = _edge(X[a], Y[a], X[b], Y[b], X[c], Y[c])
+    w0 = _edge(X[b], Y[b], X[c], Y[c], px, py) / area
+    w1 = _edge(X[c], Y[c], X[a], Y[a], px, py) / area
+    w2 = _edge(X[a], Y[a], X[b], Y[b], px, py) / area
+    if perspective:
+        wa, wb, wc = w0 * inv_w[a], w1 * inv_w[b], w2 * inv_w[c]
+        total = wa + wb + wc
+        w0, w1, w2 = wa / total, wb / total, wc / total
+    slot = clip_slot[t]
+    if slot >= 0:
+        mix = clip_barycentric[slot]  # (corner, source vertex)
+        s0 = w0 * mix[0, 0] + w1 * mix[1, 0] + w2 * mix[2, 0]
+        s1 = w0 * mix[0, 1] + w1 * mix[1, 1] + w2 * mix[2, 1]
+        s2 = w0 * mix[0, 2] + w1 * mix[1, 2] + w2 * mix[2, 2]
+        w0, w1, w2 = s0, s1, s2
+    return w0, w1, w2, area > 0
+
+
 @kernel(parallel=True)
 def resolve(X, Y, inv_w, triangles, clip_slot, clip_barycentric, source, primitive, perspective):
     """Barycentrics of each pixel's winning fragment, in its *source* triangle.
@@ -322,7 +350,7 @@ def resolve(X, Y, inv_w, triangles, clip_slot, clip_barycentric, source, primiti
     storing them for every overdrawn fragment), divides by the area (screen-linear
     weights, the course's scanline), optionally makes them perspective-correct as
     OpenGL does (``b_k / w_k`` renormalised), and maps a clipped sub-triangle's
-    weights back to its source triangle.
+    weights back to its source triangle (:func:`_source_weights`).
 
     Returns
     -------
@@ -336,38 +364,29 @@ def resolve(X, Y, inv_w, triangles, clip_slot, clip_barycentric, source, primiti
     face = np.full((height, width), -1, np.int64)
     for row in prange(height):
         py = SUBPIXEL * (height - 1 - row) + _HALF
-        w = np.empty(3)
         for i in range(width):
             t = primitive[row, i]
             if t < 0:
                 continue
-            px = SUBPIXEL * i + _HALF
-            a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
-            area = _edge(X[a], Y[a], X[b], Y[b], X[c], Y[c])
-            w[0] = _edge(X[b], Y[b], X[c], Y[c], px, py) / area
-            w[1] = _edge(X[c], Y[c], X[a], Y[a], px, py) / area
-            w[2] = _edge(X[a], Y[a], X[b], Y[b], px, py) / area
-            if perspective:
-                wa, wb, wc = w[0] * inv_w[a], w[1] * inv_w[b], w[2] * inv_w[c]
-                total = wa + wb + wc
-                w[0], w[1], w[2] = wa / total, wb / total, wc / total
-            slot = clip_slot[t]
-            if slot < 0:
-                barycentric[row, i] = w
-            else:
-                for k in range(3):
-                    barycentric[row, i, k] = (w[0] * clip_barycentric[slot, 0, k] + w[1] * clip_barycentric[slot, 1, k]
-                                              + w[2] * clip_barycentric[slot, 2, k])
-            front[row, i] = area > 0
+            w0, w1, w2, ccw = _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t,
+                                              SUBPIXEL * i + _HALF, py, perspective)
+            barycentric[row, i, 0] = w0
+            barycentric[row, i, 1] = w1
+            barycentric[row, i, 2] = w2
+            front[row, i] = ccw
             face[row, i] = source[t]
     return barycentric, front, face
 
 
 # --------------------------------------------------------------------------- fragment lists
-# Transparency needs every fragment of a pixel, not only the nearest. The two kernels
+# Transparency needs every fragment of a pixel, not only the nearest. The kernels
 # below run draw_depth's band loop without the depth test: once to count fragments per
-# pixel, once to write them into a (layers, H, W) buffer, then each pixel's list is
-# sorted front to back. They sit in this module because they call its helpers.
+# pixel, once to write them into per-pixel lists stored flat (pixel p owns the slots
+# ``offsets[p]:offsets[p + 1]`` of one array, ``offsets`` the prefix sum of the
+# counts), each list then sorted front to back; resolve_fragments is resolve for every
+# fragment of the lists. Memory grows with the number of fragments, not with the
+# deepest pixel's count times the frame. They sit in this module because they call
+# its helpers.
 
 
 @kernel(parallel=True)
@@ -407,28 +426,29 @@ def count_fragments(X, Y, triangles, band_start, band_triangles, width, height, 
 
 @kernel(parallel=True)
 def write_fragments(X, Y, Z, triangles, band_start, band_triangles, width, height, band_height, fill_rule,
-                    n_layers):
-    """Every fragment of every pixel, sorted front to back: ``(depth, primitive)`` per layer.
+                    offsets):
+    """Every fragment of every pixel, sorted front to back, into flat per-pixel lists.
 
-    The loop of :func:`count_fragments` writing each fragment into the next free layer
-    of its pixel (triangles of a band are visited in draw order), then an insertion sort
-    of each pixel's list by depth (lists are short; insertion sort is stable). Of two
-    fragments at exactly equal depth the later-drawn one is put in front, the choice
-    OpenGL's ``GL_LEQUAL`` makes, so layer 0 is the z-buffer's winner.
+    The loop of :func:`count_fragments` writing each fragment into the next free slot
+    of its pixel's list (triangles of a band are visited in draw order), then an
+    insertion sort of each list by depth (lists are short; insertion sort is stable).
+    Of two fragments at exactly equal depth the later-drawn one is put in front, the
+    choice OpenGL's ``GL_LEQUAL`` makes, so each list starts with the z-buffer's winner.
 
     Parameters
     ----------
-    n_layers : int, at least the largest count of :func:`count_fragments`
+    offsets : (H * W + 1,) int64, the prefix sum of :func:`count_fragments` (row-major
+        pixels, row 0 at the top): pixel p's fragments go to ``offsets[p]:offsets[p + 1]``
 
     Returns
     -------
-    depth : (n_layers, H, W) float64, NDC z, +inf in unused layers
-    primitive : (n_layers, H, W) int64, row of ``triangles``, -1 in unused layers
-    count : (H, W) int64, fragments per pixel
+    depth : (n,) float64, NDC z of each fragment, ``n = offsets[-1]``
+    primitive : (n,) int64, row of ``triangles``
     """
-    depth = np.full((n_layers, height, width), np.inf)
-    primitive = np.full((n_layers, height, width), -1, np.int64)
-    count = np.zeros((height, width), np.int64)
+    n = offsets[-1]
+    depth = np.full(n, np.inf)
+    primitive = np.full(n, -1, np.int64)
+    fill = offsets[:-1].copy()  # the next free slot of each pixel's list
     for band in prange(len(band_start) - 1):
         row_lo = band * band_height
         row_hi = min(height, row_lo + band_height) - 1
@@ -441,29 +461,61 @@ def write_fragments(X, Y, Z, triangles, band_start, band_triangles, width, heigh
                 continue  # zero area on screen: OpenGL draws nothing
             for j in range(max(j0, row_lo), min(j1, row_hi) + 1):
                 wa, wb, wc, step_a, step_b, step_c = _row_start(X, Y, a, b, c, sign, i0, j)
-                row = height - 1 - j
+                pixel = (height - 1 - j) * width
                 for i in range(i0, i1 + 1):
                     if wa + tie_a > 0 and wb + tie_b > 0 and wc + tie_c > 0:
-                        slot = count[row, i]
-                        if slot < n_layers:
-                            depth[slot, row, i] = (wa * Z[a] + wb * Z[b] + wc * Z[c]) * inv_area
-                            primitive[slot, row, i] = t
-                        count[row, i] = slot + 1
+                        slot = fill[pixel + i]
+                        if slot < offsets[pixel + i + 1]:
+                            depth[slot] = (wa * Z[a] + wb * Z[b] + wc * Z[c]) * inv_area
+                            primitive[slot] = t
+                            fill[pixel + i] = slot + 1
                     wa += step_a
                     wb += step_b
                     wc += step_c
-        for row in range(height - 1 - row_hi, height - row_lo):
-            for i in range(width):
-                n = min(count[row, i], n_layers)
-                for s in range(1, n):
-                    z = depth[s, row, i]
-                    p = primitive[s, row, i]
-                    q = s - 1
-                    # `<=`: an equal-depth fragment drawn later moves in front (GL_LEQUAL).
-                    while q >= 0 and z <= depth[q, row, i]:
-                        depth[q + 1, row, i] = depth[q, row, i]
-                        primitive[q + 1, row, i] = primitive[q, row, i]
-                        q -= 1
-                    depth[q + 1, row, i] = z
-                    primitive[q + 1, row, i] = p
-    return depth, primitive, count
+        for p in range((height - 1 - row_hi) * width, (height - row_lo) * width):
+            first = offsets[p]
+            for s in range(first + 1, fill[p]):
+                z = depth[s]
+                drawn = primitive[s]
+                q = s - 1
+                # `<=`: an equal-depth fragment drawn later moves in front (GL_LEQUAL).
+                while q >= first and z <= depth[q]:
+                    depth[q + 1] = depth[q]
+                    primitive[q + 1] = primitive[q]
+                    q -= 1
+                depth[q + 1] = z
+                primitive[q + 1] = drawn
+    return depth, primitive
+
+
+@kernel(parallel=True)
+def resolve_fragments(X, Y, inv_w, triangles, clip_slot, clip_barycentric, source, primitive, pixel, width, height,
+                      perspective):
+    """:func:`resolve` for every fragment of flat per-pixel lists.
+
+    Parameters
+    ----------
+    primitive : (n,) int64, row of ``triangles`` of each fragment
+    pixel : (n,) int64, its row-major pixel index (row 0 at the top)
+
+    Returns
+    -------
+    barycentric : (n, 3) float64, in the source triangle
+    front : (n,) bool, counter-clockwise on screen (OpenGL's gl_FrontFacing)
+    face : (n,) int64, source triangle
+    """
+    n = primitive.shape[0]
+    barycentric = np.empty((n, 3))
+    front = np.empty(n, np.bool_)
+    face = np.empty(n, np.int64)
+    for f in prange(n):
+        t = primitive[f]
+        row, i = pixel[f] // width, pixel[f] % width
+        w0, w1, w2, ccw = _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t,
+                                          SUBPIXEL * i + _HALF, SUBPIXEL * (height - 1 - row) + _HALF, perspective)
+        barycentric[f, 0] = w0
+        barycentric[f, 1] = w1
+        barycentric[f, 2] = w2
+        front[f] = ccw
+        face[f] = source[t]
+    return barycentric, front, face

@@ -14,12 +14,13 @@ The stages, each a few lines here and a kernel in :mod:`shadekit.raster.kernels`
 Transparency needs every fragment of a pixel in depth order, not just the nearest:
 :func:`rasterize_layers` is the per-pixel list mode. ``draw_depth`` is the only stage
 that keeps one fragment; the list mode runs the same band loop twice
-(``count_fragments``: fragments per pixel, whose maximum L sizes the buffer;
-``write_fragments``: ``(depth, primitive)`` pairs into each pixel's next free layer,
-then each pixel's list sorted by depth) and the same ``resolve`` on each layer. It
-returns :class:`LayeredFragments`, ``Fragments`` with a leading layer axis (memory
-L x H x W; a dense layout rather than a prefix-summed one, so each layer is an
-ordinary ``Fragments`` the shading models read unchanged).
+(``count_fragments``: fragments per pixel, whose prefix sum gives each pixel's slots
+in one flat array; ``write_fragments``: ``(depth, primitive)`` pairs into each pixel's
+next free slot, then each pixel's list sorted by depth) and resolves every fragment
+with ``resolve``'s arithmetic (``resolve_fragments``). It returns
+:class:`LayeredFragments`: memory grows with the number of fragments, not with the
+deepest pixel's count times the frame; the layered (L, H, W) view, and each layer as
+an ordinary ``Fragments``, are built on demand.
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from shadekit.raster import kernels
 from shadekit.raster.fragments import Fragments, LayeredFragments, ScreenTriangles
 from shadekit.scene import Scene
 
-__all__ = ["rasterize", "rasterize_layers", "project", "BAND_HEIGHT"]
+__all__ = ["rasterize", "rasterize_layers", "list_barycentric", "project", "BAND_HEIGHT"]
 
 #: Rows per parallel work item of the raster loop.
 BAND_HEIGHT = 16
@@ -206,8 +207,9 @@ def rasterize_layers(scene: Scene, *, perspective_correct: bool = True) -> Layer
     Returns
     -------
     LayeredFragments
-        (L, H, W) arrays, L the largest fragment count of any pixel, and the
-        per-pixel ``count``. Memory grows with L x H x W.
+        Per-pixel lists stored flat (``offsets``, ``fragment_*``), the per-pixel
+        ``count``; the (L, H, W) arrays (L the largest count of any pixel) on demand.
+        Memory grows with the number of fragments.
 
     Examples
     --------
@@ -227,17 +229,56 @@ def rasterize_layers(scene: Scene, *, perspective_correct: bool = True) -> Layer
     band_start, band_triangles = kernels.bin_rows(X, Y, screen.triangles, width, height, BAND_HEIGHT)
     count = kernels.count_fragments(X, Y, screen.triangles, band_start, band_triangles, width, height, BAND_HEIGHT,
                                     kernels.FILL_RULE)
-    n_layers = int(count.max()) if count.size else 0
-    depth, primitive, _ = kernels.write_fragments(X, Y, screen.depth, screen.triangles, band_start, band_triangles,
-                                                  width, height, BAND_HEIGHT, kernels.FILL_RULE, n_layers)
-    barycentric = np.zeros((n_layers, height, width, 3))
-    front = np.zeros((n_layers, height, width), bool)
-    face = np.full((n_layers, height, width), -1, np.int64)
-    for layer in range(n_layers):
-        barycentric[layer], front[layer], face[layer] = kernels.resolve(
-            X, Y, screen.inv_w, screen.triangles, screen.clip_slot, screen.clip_barycentric, screen.source_face,
-            primitive[layer], perspective_correct)
+    offsets = np.zeros(height * width + 1, np.int64)
+    np.cumsum(count.ravel(), out=offsets[1:])
+    depth, primitive = kernels.write_fragments(X, Y, screen.depth, screen.triangles, band_start, band_triangles,
+                                               width, height, BAND_HEIGHT, kernels.FILL_RULE, offsets)
+    pixel = np.repeat(np.arange(height * width, dtype=np.int64), count.ravel())
+    barycentric, front, face = _resolve_fragments(screen, primitive, pixel, (width, height), perspective_correct)
     surface_id, face_id = _surface_faces(screen, face)
-    return LayeredFragments(surface_id=surface_id, face_id=face_id, barycentric=barycentric, depth=depth,
-                            front_facing=front & (face >= 0), primitive_id=primitive, count=count,
-                            perspective_correct=perspective_correct, screen=screen)
+    return LayeredFragments(offsets=offsets, pixel=pixel, fragment_surface_id=surface_id, fragment_face_id=face_id,
+                            fragment_barycentric=barycentric, fragment_depth=depth, fragment_front_facing=front,
+                            fragment_primitive_id=primitive, count=count, perspective_correct=perspective_correct,
+                            screen=screen)
+
+
+def _resolve_fragments(screen: ScreenTriangles, primitive, pixel, size, perspective_correct: bool):
+    """Barycentrics (in the source face), front-facing flags and source faces of listed fragments."""
+    width, height = size
+    return kernels.resolve_fragments(screen.window_x, screen.window_y, screen.inv_w, screen.triangles,
+                                     screen.clip_slot, screen.clip_barycentric, screen.source_face,
+                                     np.asarray(primitive), np.asarray(pixel), width, height, perspective_correct)
+
+
+def list_barycentric(layers: LayeredFragments, *, perspective_correct: bool) -> np.ndarray:
+    """The barycentrics of every listed fragment, perspective-correct or screen-linear.
+
+    What ``rasterize_layers(scene, perspective_correct=...).fragment_barycentric`` gives,
+    without rasterizing again: the fragments and their order are the same either way.
+
+    Parameters
+    ----------
+    layers : LayeredFragments
+    perspective_correct : bool, keyword-only
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 3)
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> scene = default_scene((40, 30))
+    >>> linear = list_barycentric(rasterize_layers(scene), perspective_correct=False)
+    >>> bool((linear == rasterize_layers(scene, perspective_correct=False).fragment_barycentric).all())
+    True
+    """
+    if not isinstance(layers, LayeredFragments):
+        raise TypeError(f"layers must be LayeredFragments, got {type(layers).__name__}")
+    if not isinstance(perspective_correct, bool):
+        raise TypeError(f"perspective_correct must be a bool, got {perspective_correct!r}")
+    if perspective_correct == layers.perspective_correct:
+        return layers.fragment_barycentric
+    barycentric, _, _ = _resolve_fragments(layers.screen, layers.fragment_primitive_id, layers.pixel, layers.size,
+                                           perspective_correct)
+    return barycentric

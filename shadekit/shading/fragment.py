@@ -40,7 +40,7 @@ from shadekit.raster.scanline import scanline_interpolate
 from shadekit.scene import Scene
 from shadekit.shading.surface import sample_points, toward_viewer
 
-__all__ = ["Frame", "fragment_positions", "render", "shade_fragments", "MODELS"]
+__all__ = ["Frame", "fragment_positions", "render", "shade_fragments", "shade_fragment_list", "MODELS"]
 
 #: Cell-data names of a transparent frame's extra fields (kt of the visible fragment,
 #: the background's share, fragments per pixel). To move to :mod:`shadekit.fields`.
@@ -196,6 +196,23 @@ def _sample_terms(scene: Scene, index: int, model: str, terms, *, flipped: bool 
         normals = toward_viewer(normals, V)
     return illuminate(points, -normals if flipped else normals, V, scene.lights, surface.material,
                       scene.ambient, terms=terms)
+
+
+def _surface_groups(surface_id: np.ndarray, n_surfaces: int):
+    """``(index, rows)`` for each surface with fragments: the rows of ``surface_id`` equal to it, ascending."""
+    if n_surfaces <= 8:  # a few comparison passes beat a sort
+        for index in range(n_surfaces):
+            rows = np.flatnonzero(surface_id == index)
+            if rows.size:
+                yield index, rows
+        return
+    # A stable sort groups them in one pass (radix sort for keys of 16 bits or fewer).
+    key = surface_id.astype(np.int16 if n_surfaces <= np.iinfo(np.int16).max else np.int64)
+    order = np.argsort(key, kind="stable")
+    bounds = np.searchsorted(key[order], np.arange(n_surfaces + 1))
+    for index in range(n_surfaces):
+        if bounds[index + 1] > bounds[index]:
+            yield index, order[bounds[index]:bounds[index + 1]]
 
 
 def _interpolate(values: np.ndarray, corners: np.ndarray, weights: np.ndarray) -> np.ndarray:
@@ -383,29 +400,97 @@ def shade_fragments(scene: Scene, fragments: Fragments, model: str, *, screen_ba
         pixels, faces = fragments.pixels_of(index)
         if pixels.size == 0:
             continue
-        terms = plan.surfaces[index].terms
-        front = fragments.front_facing.ravel()[pixels]
-        weights = weights_image.reshape(-1, 3)[pixels]
-        if model == "phong":
-            # World positions are always perspective-correct: they are where the fragment is.
-            position_weights = fragments.barycentric.reshape(-1, 3)[pixels]
-            values = _phong_terms(scene, index, faces, position_weights, weights, front, terms)
-        else:
-            lit = _sample_terms(scene, index, model, terms)
-            sides = [(lit, front | (model == "flat"))]
-            if model == "gouraud" and not front.all():
-                sides.append((_sample_terms(scene, index, model, terms, flipped=True), ~front))
-            values = [np.empty((pixels.size, 3)) for _ in range(3)]
-            triangles = scene.surfaces[index].prepared.triangles
-            for illumination, chosen in sides:
-                for out, term in zip(values, (illumination.ambient, illumination.diffuse, illumination.specular)):
-                    if model == "flat":
-                        out[chosen] = term[faces[chosen]]
-                    else:
-                        out[chosen] = _interpolate(term, triangles[faces[chosen]], weights[chosen])
+        # World positions are always perspective-correct: they are where the fragment is.
+        values = _surface_terms(scene, index, model, plan.surfaces[index].terms, faces,
+                                fragments.barycentric.reshape(-1, 3)[pixels] if model == "phong" else None,
+                                weights_image.reshape(-1, 3)[pixels], fragments.front_facing.ravel()[pixels])
         for out, value in zip(terms_out, values):
             out[pixels] = value
     ambient, diffuse, specular = (term.reshape(height, width, 3) for term in terms_out)
     rgb = ambient + diffuse + specular
     rgb[~fragments.coverage] = scene.background
     return Frame(model=model, rgb=rgb, ambient=ambient, diffuse=diffuse, specular=specular, fragments=fragments)
+
+
+def _surface_terms(scene: Scene, index: int, model: str, terms, faces, position_weights, weights,
+                   front) -> tuple[np.ndarray, ...]:
+    """Ambient, diffuse, specular (k, 3) at k fragments of surface ``index``.
+
+    Flat and Gouraud gather shade()'s per-face / per-vertex terms (evaluated once per
+    call), Phong evaluates the model at each fragment (``position_weights`` locate it).
+    """
+    if model == "phong":
+        return _phong_terms(scene, index, faces, position_weights, weights, front, terms)
+    lit = _sample_terms(scene, index, model, terms)
+    sides = [(lit, front | (model == "flat"))]
+    if model == "gouraud" and not front.all():
+        sides.append((_sample_terms(scene, index, model, terms, flipped=True), ~front))
+    values = [np.empty((faces.size, 3)) for _ in range(3)]
+    triangles = scene.surfaces[index].prepared.triangles
+    for illumination, chosen in sides:
+        for out, term in zip(values, (illumination.ambient, illumination.diffuse, illumination.specular)):
+            if model == "flat":
+                out[chosen] = term[faces[chosen]]
+            else:
+                out[chosen] = _interpolate(term, triangles[faces[chosen]], weights[chosen])
+    return values
+
+
+def shade_fragment_list(scene: Scene, model: str, surface_id, face_id, barycentric, front_facing, *,
+                        screen_barycentric=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The local model's terms at a flat list of fragments (any pixels, any layers).
+
+    What :func:`shade_fragments` computes at each covered pixel, for fragments given
+    one per row: per surface, shade()'s per-face (flat) or per-vertex (Gouraud) terms
+    are evaluated once and gathered, Phong's at every fragment. The cost grows with the
+    number of fragments and of the surfaces' faces or vertices, not with the frame.
+
+    Parameters
+    ----------
+    scene : Scene
+    model : {"flat", "gouraud", "phong"}
+    surface_id, face_id : array_like of int, shape (n,)
+        Each fragment's surface (index into ``scene.surfaces``, >= 0) and face in it.
+    barycentric : array_like, shape (n, 3)
+        Perspective-correct weights (world positions are where the fragment is).
+    front_facing : array_like of bool, shape (n,)
+    screen_barycentric : array_like, shape (n, 3), optional, keyword-only
+        Weights to interpolate colours / normals with instead of ``barycentric``.
+
+    Returns
+    -------
+    ambient, diffuse, specular : numpy.ndarray, shape (n, 3)
+
+    Examples
+    --------
+    >>> from shadekit.raster import rasterize_layers
+    >>> from shadekit.scenes import default_scene
+    >>> scene = default_scene((40, 30))
+    >>> layers = rasterize_layers(scene)
+    >>> ambient, diffuse, specular = shade_fragment_list(
+    ...     scene, "phong", layers.fragment_surface_id, layers.fragment_face_id, layers.fragment_barycentric,
+    ...     layers.fragment_front_facing)
+    >>> ambient.shape == (layers.n_fragments, 3)
+    True
+    """
+    as_choice(model, "model", MODELS)
+    surface_id = np.asarray(surface_id, dtype=np.int64)
+    face_id = np.asarray(face_id, dtype=np.int64)
+    position_weights = np.asarray(barycentric, dtype=np.float64)
+    front_facing = np.asarray(front_facing, dtype=bool)
+    weights_all = position_weights if screen_barycentric is None else np.asarray(screen_barycentric, np.float64)
+    n = len(surface_id)
+    if face_id.shape != (n,) or front_facing.shape != (n,) or position_weights.shape != (n, 3) \
+            or weights_all.shape != (n, 3):
+        raise ValueError("surface_id, face_id, front_facing must have shape (n,) and the barycentrics (n, 3)")
+    if n and (surface_id.min() < 0 or surface_id.max() >= len(scene.surfaces)):
+        raise ValueError(f"surface_id must index scene.surfaces (0 .. {len(scene.surfaces) - 1})")
+    values = tuple(np.zeros((n, 3)) for _ in range(3))
+    plan = make_plan(scene)
+    for index, chosen in _surface_groups(surface_id, len(scene.surfaces)):
+        surface_values = _surface_terms(scene, index, model, plan.surfaces[index].terms, face_id[chosen],
+                                        position_weights[chosen] if model == "phong" else None,
+                                        weights_all[chosen], front_facing[chosen])
+        for out, value in zip(values, surface_values):
+            out[chosen] = value
+    return values

@@ -12,7 +12,11 @@ what VTK's depth peeling converges to (ARCHITECTURE.md, "Translucency (measured)
 Every fragment counts, front and back faces (back faces lit with the flipped
 normal, VTK's two-sided rule), so a closed transparent sphere shows its far side
 through its near side. Fragments come from :func:`shadekit.raster.rasterize_layers`
-and each layer is shaded by the ordinary :func:`shadekit.shading.fragment.shade_fragments`.
+as per-pixel lists stored flat; only the fragments that exist are shaded
+(:func:`shadekit.shading.fragment.shade_fragment_list`: per-face and per-vertex terms
+once per surface, Phong's per fragment) and each pixel's list is composited by a
+numba kernel, so the cost grows with the number of fragments, not with the deepest
+pixel's count times the frame.
 
 Two orders:
 
@@ -32,11 +36,13 @@ fragment to [0, 1] before blending, so keep comparison scenes unsaturated.
 from __future__ import annotations
 
 import numpy as np
+from numba import prange
 
+from shadekit._jit import kernel
 from shadekit._validate import as_choice
-from shadekit.raster import LayeredFragments, rasterize, rasterize_layers
+from shadekit.raster import LayeredFragments, list_barycentric, rasterize, rasterize_layers
 from shadekit.scene import Scene
-from shadekit.shading.fragment import MODELS, Frame, shade_fragments
+from shadekit.shading.fragment import MODELS, Frame, _surface_groups, shade_fragment_list
 from shadekit.transparency.kay import material_transmission, view_normal_z
 
 __all__ = ["ORDERS", "composite_layers", "fragment_transmission", "painter_keys", "render_transparent"]
@@ -104,6 +110,61 @@ def composite_layers(colors, transmission, count, background) -> tuple[np.ndarra
     return rgb, transmittance
 
 
+@kernel(parallel=True)
+def _composite_lists(colors, transmission, offsets):
+    """:func:`composite_layers` over flat per-pixel lists, on a zero background.
+
+    colors : (n, C) float64; transmission : (n,) float64; offsets : (P + 1,) int64,
+    pixel p's list (front first) is ``offsets[p]:offsets[p + 1]``.
+    Returns the composited (P, C) colour and the (P,) product of the kt.
+    """
+    n_pixels = offsets.shape[0] - 1
+    channels = colors.shape[1]
+    rgb = np.zeros((n_pixels, channels))
+    transmittance = np.ones(n_pixels)
+    for p in prange(n_pixels):
+        for f in range(offsets[p + 1] - 1, offsets[p] - 1, -1):  # farthest fragment first
+            kt = transmission[f]
+            for c in range(channels):
+                rgb[p, c] = (1.0 - kt) * colors[f, c] + kt * rgb[p, c]
+            transmittance[p] *= kt
+    return rgb, transmittance
+
+
+def _list_transmission(scene: Scene, layers: LayeredFragments, model: str, weights) -> np.ndarray:
+    """(n,) kt of every listed fragment (see :func:`fragment_transmission`)."""
+    transmission = np.zeros(layers.n_fragments)
+    view = scene.camera.view_matrix()
+    for index, selected in _surface_groups(layers.fragment_surface_id, len(scene.surfaces)):
+        surface = scene.surfaces[index]
+        material = surface.material
+        if not material.kay:
+            transmission[selected] = material.kt
+            continue
+        faces = layers.fragment_face_id[selected]
+        prepared = surface.prepared
+        if model == "flat":
+            normals = prepared.face_normals[faces]
+        else:
+            corners = prepared.triangles[faces]
+            normals = np.einsum("pk,pkd->pd", weights[selected], prepared.vertex_normals[corners])
+            length = np.linalg.norm(normals, axis=1, keepdims=True)
+            normals = np.divide(normals, length, out=np.zeros_like(normals), where=length > 0)
+        transmission[selected] = material_transmission(material, view_normal_z(normals, view))
+    return transmission
+
+
+def _list_painter_keys(scene: Scene, layers: LayeredFragments) -> np.ndarray:
+    """(n,) painter's key of every listed fragment (see :func:`painter_keys`)."""
+    screen = layers.screen
+    points = np.concatenate([s.prepared.points for s in scene.surfaces])
+    centroids = points[screen.faces].mean(axis=1)
+    eye = np.asarray(scene.camera.position)
+    direction = np.subtract(scene.camera.focal_point, eye)
+    face_key = (centroids - eye) @ direction
+    return face_key[screen.source_face[layers.fragment_primitive_id]]
+
+
 def fragment_transmission(scene: Scene, layers: LayeredFragments, model: str = "phong", *,
                           barycentric=None) -> np.ndarray:
     """kt of every fragment: its material's constant, or Kay's from the fragment's normal.
@@ -140,29 +201,9 @@ def fragment_transmission(scene: Scene, layers: LayeredFragments, model: str = "
     True
     """
     as_choice(model, "model", MODELS)
-    weights_all = layers.barycentric if barycentric is None else np.asarray(barycentric, dtype=np.float64)
-    transmission = np.zeros(layers.face_id.shape)
-    view = scene.camera.view_matrix()
-    for index, surface in enumerate(scene.surfaces):
-        selected = layers.surface_id == index
-        if not selected.any():
-            continue
-        material = surface.material
-        if not material.kay:
-            transmission[selected] = material.kt
-            continue
-        faces = layers.face_id[selected]
-        prepared = surface.prepared
-        if model == "flat":
-            normals = prepared.face_normals[faces]
-        else:
-            corners = prepared.triangles[faces]
-            weights = weights_all[selected]
-            normals = np.einsum("pk,pkd->pd", weights, prepared.vertex_normals[corners])
-            length = np.linalg.norm(normals, axis=1, keepdims=True)
-            normals = np.divide(normals, length, out=np.zeros_like(normals), where=length > 0)
-        transmission[selected] = material_transmission(material, view_normal_z(normals, view))
-    return transmission
+    weights = layers.fragment_barycentric if barycentric is None else layers.from_layers(
+        np.asarray(barycentric, dtype=np.float64))
+    return layers.to_layers(_list_transmission(scene, layers, model, weights), 0.0)
 
 
 def painter_keys(scene: Scene, layers: LayeredFragments) -> np.ndarray:
@@ -186,17 +227,7 @@ def painter_keys(scene: Scene, layers: LayeredFragments) -> np.ndarray:
     >>> bool(np.isfinite(keys[0]).any())
     True
     """
-    screen = layers.screen
-    points = np.concatenate([s.prepared.points for s in scene.surfaces])
-    centroids = points[screen.faces].mean(axis=1)
-    eye = np.asarray(scene.camera.position)
-    direction = np.subtract(scene.camera.focal_point, eye)
-    face_key = (centroids - eye) @ direction
-    primitive = layers.primitive_id
-    keys = np.full(primitive.shape, np.inf)
-    present = primitive >= 0
-    keys[present] = face_key[screen.source_face[primitive[present]]]
-    return keys
+    return layers.to_layers(_list_painter_keys(scene, layers), np.inf)
 
 
 def render_transparent(scene: Scene, model: str = "phong", *, order: str = "depth",
@@ -249,29 +280,25 @@ def render_transparent(scene: Scene, model: str = "phong", *, order: str = "dept
     if not isinstance(perspective_correct, bool):
         raise TypeError(f"perspective_correct must be a bool, got {perspective_correct!r}")
     layers = rasterize_layers(scene, perspective_correct=True)
-    screen_linear = None if perspective_correct else rasterize_layers(scene, perspective_correct=False).barycentric
+    weights = list_barycentric(layers, perspective_correct=perspective_correct)
     width, height = scene.size
-    n_layers = layers.n_layers
-    terms = np.zeros((3, n_layers, height, width, 3))  # ambient, diffuse, specular per fragment
-    for layer in range(n_layers):
-        frame = shade_fragments(scene, layers.layer(layer), model,
-                                screen_barycentric=None if screen_linear is None else screen_linear[layer])
-        terms[0, layer], terms[1, layer], terms[2, layer] = frame.ambient, frame.diffuse, frame.specular
-    transmission = fragment_transmission(scene, layers, model, barycentric=screen_linear)
-    if order == "painter" and n_layers > 1:
+    terms = shade_fragment_list(scene, model, layers.fragment_surface_id, layers.fragment_face_id,
+                                layers.fragment_barycentric, layers.fragment_front_facing,
+                                screen_barycentric=weights)  # ambient, diffuse, specular per fragment
+    transmission = _list_transmission(scene, layers, model, weights)
+    if order == "painter" and layers.n_layers > 1:
         # Nearest-painted first: sort each pixel's fragments by their triangle's key
-        # (ascending = nearest centre first); padding (+inf) stays at the back.
-        rank = np.argsort(painter_keys(scene, layers), axis=0, kind="stable")
-        transmission = np.take_along_axis(transmission, rank, axis=0)
-        terms = np.take_along_axis(terms, rank[None, ..., None], axis=1)
-    else:
-        rank = None
-    stacked = np.moveaxis(terms, 0, -2).reshape(n_layers, height, width, 9)  # one pass for the 3 terms
-    composited, transmittance = composite_layers(stacked, transmission, layers.count, np.zeros(9))
-    ambient, diffuse, specular = composited[..., 0:3], composited[..., 3:6], composited[..., 6:9]
+        # (ascending = nearest centre first, ties in depth order).
+        rank = np.lexsort((_list_painter_keys(scene, layers), layers.pixel))
+        transmission, terms = transmission[rank], tuple(term[rank] for term in terms)
+    composited = [_composite_lists(term, transmission, layers.offsets) for term in terms]
+    ambient, diffuse, specular = (rgb.reshape(height, width, 3) for rgb, _ in composited)
+    transmittance = composited[0][1].reshape(height, width)
     rgb = ambient + diffuse + specular + transmittance[..., None] * np.asarray(scene.background)
-    front_kt = np.where(layers.count > 0, transmission[0] if n_layers else 1.0, 1.0)
+    covered = np.flatnonzero(layers.count.ravel() > 0)
+    front_kt = np.ones(height * width)
+    front_kt[covered] = transmission[layers.offsets[covered]]
     return Frame(model=model, rgb=rgb, ambient=ambient, diffuse=diffuse, specular=specular,
-                 fragments=layers.layer(0) if n_layers else rasterize(scene),
-                 kt=front_kt, transmittance=transmittance, layer_count=layers.count.copy(), layers=layers,
-                 order=order)
+                 fragments=layers.layer(0) if layers.n_layers else rasterize(scene),
+                 kt=front_kt.reshape(height, width), transmittance=transmittance, layer_count=layers.count.copy(),
+                 layers=layers, order=order)
