@@ -112,16 +112,17 @@ def stencil_shadows(scene: Scene, *, method: str = "zpass") -> StencilShadows:
         polygons = Surface(pv.PolyData(volume.points, faces=faces), Material(), name="shadow volume")
         weight = volume.weight[polygons.prepared.source_cell]  # degenerate pieces were dropped
         layers = rasterize_layers(_with_range(scene, [polygons], clipping))
-        for k in range(layers.n_layers):
-            layer = layers.layer(k)
-            present = layer.face_id >= 0
-            w = np.where(present, weight[np.maximum(layer.face_id, 0)], 0)
-            facing = np.where(layer.front_facing, 1, -1)
-            if method == "zpass":
-                # Strictly in front of P: a cap lying on P's own face does not count.
-                counts[index] += np.where(present & (layer.depth < depth), facing * w, 0)
-            else:
-                counts[index] += np.where(present & (layer.depth >= depth), -facing * w, 0)
+        # One stencil update per fragment of a shadow polygon, straight from the flat lists.
+        pixel = layers.pixel
+        behind_point = layers.fragment_depth >= depth.ravel()[pixel]
+        facing = np.where(layers.fragment_front_facing, 1, -1) * weight[layers.fragment_face_id]
+        if method == "zpass":
+            # Strictly in front of P: a cap lying on P's own face does not count.
+            update = np.where(behind_point, 0, facing)
+        else:
+            update = np.where(behind_point, -facing, 0)
+        counts[index] += np.bincount(pixel, weights=update, minlength=width * height).astype(np.int64).reshape(
+            height, width)
         if method == "zpass":
             viewer[index] = _winding_number(build_bvh(volume.points, volume.triangles), volume.weight,
                                             scene.camera.position, scene)
