@@ -290,14 +290,15 @@ def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = Tr
         raise TypeError(f"scanline must be a bool, got {scanline!r}")
     if scanline and model != "gouraud":
         raise ValueError(f"scanline=True interpolates vertex colours and needs model='gouraud', got model={model!r}")
-    if make_plan(scene).runs("transparency"):
+    current_plan = make_plan(scene)  # once: it decides the passes and the terms below
+    if current_plan.runs("transparency"):
         if scanline:
             raise ValueError("scanline=True cannot composite transparent surfaces (it interpolates one fragment "
                              "per pixel); use scanline=False for a scene with kt > 0")
         from shadekit.transparency.composite import render_transparent  # transparency builds on this module
 
         return render_transparent(scene, model, perspective_correct=perspective_correct)
-    if make_plan(scene).runs("shadows"):
+    if current_plan.runs("shadows"):
         if scanline:
             raise ValueError("scanline=True is not combined with shadows; use scanline=False for Scene(shadows=...)")
         from shadekit.shadows.shaded import render_shadowed  # shadows build on this module
@@ -305,9 +306,9 @@ def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = Tr
         return render_shadowed(scene, model, perspective_correct=perspective_correct)
     fragments = rasterize(scene, perspective_correct=True)
     if scanline:
-        return _scanline_gouraud(scene, fragments)
+        return _scanline_gouraud(scene, fragments, plan=current_plan)
     screen_linear = None if perspective_correct else rasterize(scene, perspective_correct=False).barycentric
-    return shade_fragments(scene, fragments, model, screen_barycentric=screen_linear)
+    return shade_fragments(scene, fragments, model, screen_barycentric=screen_linear, plan=current_plan)
 
 
 def fragment_positions(scene: Scene, fragments: Fragments) -> np.ndarray:
@@ -348,9 +349,9 @@ def fragment_positions(scene: Scene, fragments: Fragments) -> np.ndarray:
     return positions
 
 
-def _scanline_gouraud(scene: Scene, fragments: Fragments) -> Frame:
+def _scanline_gouraud(scene: Scene, fragments: Fragments, *, plan=None) -> Frame:
     """Gouraud with the course's incremental scanline: the three terms as 9 channels."""
-    plan = make_plan(scene)
+    plan = make_plan(scene) if plan is None else plan
     front, back = [], []
     for index in range(len(scene.surfaces)):
         terms = plan.surfaces[index].terms
@@ -364,7 +365,8 @@ def _scanline_gouraud(scene: Scene, fragments: Fragments) -> Frame:
     return Frame(model="gouraud", rgb=rgb, ambient=ambient, diffuse=diffuse, specular=specular, fragments=fragments)
 
 
-def shade_fragments(scene: Scene, fragments: Fragments, model: str, *, screen_barycentric=None) -> Frame:
+def shade_fragments(scene: Scene, fragments: Fragments, model: str, *, screen_barycentric=None,
+                    plan=None) -> Frame:
     """Shade already rasterized ``fragments`` of ``scene`` (see :func:`render`).
 
     Parameters
@@ -376,6 +378,8 @@ def shade_fragments(scene: Scene, fragments: Fragments, model: str, *, screen_ba
     model : {"flat", "gouraud", "phong"}
     screen_barycentric : (H, W, 3) array or None, keyword-only
         Weights to interpolate colours / normals with instead of ``fragments.barycentric``.
+    plan : Plan or None, keyword-only
+        ``shadekit.plan(scene)`` if the caller has it already (computed here otherwise).
 
     Returns
     -------
@@ -395,7 +399,7 @@ def shade_fragments(scene: Scene, fragments: Fragments, model: str, *, screen_ba
     width, height = scene.size
     terms_out = [np.zeros((height * width, 3)) for _ in range(3)]
     weights_image = fragments.barycentric if screen_barycentric is None else np.asarray(screen_barycentric, float)
-    plan = make_plan(scene)
+    plan = make_plan(scene) if plan is None else plan
     for index in range(len(scene.surfaces)):
         pixels, faces = fragments.pixels_of(index)
         if pixels.size == 0:
