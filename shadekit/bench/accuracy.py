@@ -565,9 +565,7 @@ class AccuracyRun:
 
     def as_row(self) -> dict:
         """A flat dict for CSV: ``times_s`` joined with ``;``."""
-        row = asdict(self)
-        row["times_s"] = ";".join(f"{t:.6g}" for t in self.times_s)
-        return row
+        return _csv_row(self)
 
 
 @dataclass(frozen=True, eq=False)
@@ -610,13 +608,7 @@ class AccuracySweep:
         """
         path = Path(path)
         document = json.loads(path.read_text())
-        names = {f.name for f in fields(AccuracyRun)}
-        runs = []
-        for entry in document["runs"]:
-            values = {key: (math.nan if entry[key] is None else entry[key]) for key in names}
-            values["times_s"] = tuple(values["times_s"])
-            runs.append(AccuracyRun(**values))
-        return cls(runs=tuple(runs), size=tuple(document["scene"]["size"]), repeats=int(document["repeats"]),
+        return cls(runs=_runs_from_json(document["runs"], AccuracyRun), size=tuple(document["scene"]["size"]), repeats=int(document["repeats"]),
                    metadata=document, json_path=path)
 
     def of(self, model: str) -> list[AccuracyRun]:
@@ -670,26 +662,49 @@ def _as_count(value, name: str, *, minimum: int) -> int:
     return int(value)
 
 
-def _time_renders(scene: Scene, models, repeats: int, bar: _Progress, label: str) -> dict:
-    """Per model: the last frame, the first call's duration and ``repeats`` timed calls.
+def _time_calls(calls: dict, repeats: int, bar: _Progress, label: str) -> dict:
+    """Per named call: the last result, the first call's duration and ``repeats`` timed calls.
 
-    The first call of each model is made (and kept apart) before any timed call; the
-    timed calls then go round the models in turn, so a burst of load from other
-    processes falls on every model of the level alike instead of on one of them.
+    The first call of each is made (and kept apart, it holds numba's compile) before
+    any timed call; the timed calls then go round the names in turn, so a burst of load
+    from other processes falls on every contender of the level alike.
     """
-    frames, first, times = {}, {}, {model: [] for model in models}
-    for model in models:
+    results, first, times = {}, {}, {name: [] for name in calls}
+    for name, call in calls.items():
         start = time.perf_counter()
-        frames[model] = render(scene, model)
-        first[model] = time.perf_counter() - start
-        bar.update(f"{label} {model} first call")
+        results[name] = call()
+        first[name] = time.perf_counter() - start
+        bar.update(f"{label} {name} first call")
     for repeat in range(repeats):
-        for model in models:
+        for name, call in calls.items():
             start = time.perf_counter()
-            frames[model] = render(scene, model)
-            times[model].append(time.perf_counter() - start)
-            bar.update(f"{label} {model} {repeat + 1}/{repeats}")
-    return {model: (frames[model], first[model], times[model]) for model in models}
+            results[name] = call()
+            times[name].append(time.perf_counter() - start)
+            bar.update(f"{label} {name} {repeat + 1}/{repeats}")
+    return {name: (results[name], first[name], times[name]) for name in calls}
+
+
+def _time_renders(scene: Scene, models, repeats: int, bar: _Progress, label: str) -> dict:
+    """:func:`_time_calls` of ``render(scene, model)`` for each model."""
+    return _time_calls({model: (lambda model=model: render(scene, model)) for model in models}, repeats, bar, label)
+
+
+def _csv_row(run) -> dict:
+    """A run record as a flat dict for CSV: ``times_s`` joined with ``;``."""
+    row = asdict(run)
+    row["times_s"] = ";".join(f"{t:.6g}" for t in run.times_s)
+    return row
+
+
+def _runs_from_json(entries, run_type) -> tuple:
+    """Run records back from their JSON form (null -> NaN, lists -> tuples)."""
+    names = {f.name for f in fields(run_type)}
+    runs = []
+    for entry in entries:
+        values = {key: (math.nan if entry[key] is None else entry[key]) for key in names}
+        values["times_s"] = tuple(values["times_s"])
+        runs.append(run_type(**values))
+    return tuple(runs)
 
 
 def _json_safe(value):

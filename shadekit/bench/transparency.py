@@ -56,13 +56,13 @@ from __future__ import annotations
 import csv
 import json
 import math
-import time
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 
 import numpy as np
 
-from shadekit.bench.accuracy import ReferenceImage, _as_count, _json_safe, _machine, _Progress, measure_errors
+from shadekit.bench.accuracy import (ReferenceImage, _as_count, _csv_row, _json_safe, _machine, _Progress,
+                                     _runs_from_json, _time_calls, measure_errors)
 from shadekit.lighting import illuminate
 from shadekit.scene import Scene
 from shadekit.transparency import render_transparent
@@ -344,9 +344,7 @@ class TransparencyRun:
 
     def as_row(self) -> dict:
         """A flat dict for CSV: ``times_s`` joined with ``;``."""
-        row = asdict(self)
-        row["times_s"] = ";".join(f"{t:.6g}" for t in self.times_s)
-        return row
+        return _csv_row(self)
 
 
 @dataclass(frozen=True, eq=False)
@@ -376,13 +374,7 @@ class TransparencySweep:
         """The sweep written to ``transparency.json`` (to redraw or compare)."""
         path = Path(path)
         document = json.loads(path.read_text())
-        names = {f.name for f in fields(TransparencyRun)}
-        runs = []
-        for entry in document["runs"]:
-            values = {key: (math.nan if entry[key] is None else entry[key]) for key in names}
-            values["times_s"] = tuple(values["times_s"])
-            runs.append(TransparencyRun(**values))
-        return cls(runs=tuple(runs), size=tuple(document["size"]), repeats=int(document["repeats"]),
+        return cls(runs=_runs_from_json(document["runs"], TransparencyRun), size=tuple(document["size"]), repeats=int(document["repeats"]),
                    metadata=document, json_path=path)
 
     def of(self, method: str, scene: str = "glass_sphere") -> list[TransparencyRun]:
@@ -403,20 +395,9 @@ class TransparencySweep:
 
 
 def _time_methods(scene, methods, repeats, bar, label):
-    """Per method: last result, first-call time, timed repeats (round-robin, as the accuracy sweep)."""
-    results, first, times = {}, {}, {m: [] for m in methods}
-    for method in methods:
-        start = time.perf_counter()
-        results[method] = _CALLS[method](scene)
-        first[method] = time.perf_counter() - start
-        bar.update(f"{label} {method} first call")
-    for repeat in range(repeats):
-        for method in methods:
-            start = time.perf_counter()
-            results[method] = _CALLS[method](scene)
-            times[method].append(time.perf_counter() - start)
-            bar.update(f"{label} {method} {repeat + 1}/{repeats}")
-    return {m: (results[m], first[m], times[m]) for m in methods}
+    """:func:`shadekit.bench.accuracy._time_calls` of each method on ``scene``."""
+    return _time_calls({method: (lambda method=method: _CALLS[method](scene)) for method in methods},
+                       repeats, bar, label)
 
 
 def _run(scene_name, method, level, triangles, errors, timing):
