@@ -9,7 +9,6 @@ and "phong"; anti-aliasing off so silhouette pixels are not blended.
 
 from __future__ import annotations
 
-import os
 import warnings
 
 import numpy as np

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 import pyvista as pv
 
 from shadekit.scene import Camera, Material, PointLight, Scene, Surface

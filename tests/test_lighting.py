@@ -38,6 +38,7 @@ def test_phong_highlight_on_the_mirror_direction_and_off_it():
 def test_blinn_halfway_value():
     L, V = np.array([0, S, S]), UP
     H = (L + V) / np.linalg.norm(L + V)  # 22.5 degrees from N
+    assert UP @ H == pytest.approx(math.cos(math.radians(22.5)))
     assert blinn_specular(UP, L, V, 8) == pytest.approx(math.cos(math.radians(22.5)) ** 8)
 
 

@@ -14,7 +14,6 @@ from shadekit.plan import plan
 from shadekit.scene import Camera, DirectionalLight, Material, PointLight, Scene, Surface
 from shadekit.scenes import default_scene, mesh_scene
 from shadekit.shading import shade
-from shadekit.shading.surface import toward_viewer
 
 from conftest import MESH_NAMES, mesh_path
 

@@ -17,7 +17,7 @@ import pytest
 from shadekit.shading.fragment import render
 from shadekit.transparency import render_transparent
 from shadekit.transparency.scenes import crossing_planes, glass_vase, layered_planes
-from shadekit.transparency.vtk_translucent import default_peels, kay_shader_code, vtk_translucent
+from shadekit.transparency.vtk_translucent import default_peels, vtk_translucent
 from shadekit.vtkref import scene_plotter
 
 

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .conversions import hls_to_rgb, hsv_to_rgb, rgb_to_cmy, rgb_to_hls, rgb_to_hsv, wrap_hue
+from .conversions import hls_to_rgb, hsv_to_rgb, rgb_to_hls, rgb_to_hsv, wrap_hue
 from .hexcone import (
     double_hexcone_mesh,
     double_hexcone_xyz,

@@ -39,7 +39,6 @@ from dataclasses import dataclass, field
 import numpy as np
 import pyvista as pv
 
-from shadekit.raster import Fragments
 from shadekit.scene import Camera, DirectionalLight, PointLight, Scene
 from shadekit.shading.fragment import fragment_positions, render
 from shadekit.shadows.masks import pixel_shadows, visible_surface

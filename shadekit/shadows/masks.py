@@ -41,7 +41,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from shadekit.scene import DirectionalLight, PointLight, Scene
+from shadekit.scene import PointLight, Scene
 from shadekit.shadows.rays import BVH, any_hit, closest_hit, count_hits, crossing_sum, ray_offset, scene_bvh, \
     shadow_rays
 from shadekit.shadows.volumes import ShadowVolume, shadow_volume

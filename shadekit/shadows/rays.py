@@ -186,7 +186,6 @@ def _build(tri_min, tri_max, cent, leaf_size):
     node_start = np.zeros(cap, np.int64)
     node_count = np.zeros(cap, np.int64)
     order = np.arange(m)
-    tri_bin = np.zeros(m, np.int64)
     stack = np.empty((cap, 4), np.int64)
     sp = 0
     stack[sp, 0], stack[sp, 1], stack[sp, 2], stack[sp, 3] = 0, 0, m, 0
