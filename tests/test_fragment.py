@@ -6,11 +6,20 @@ import numpy as np
 import pytest
 import pyvista as pv
 
+from _raycast import fragment_weights
 from shadekit import fields, shade
 from shadekit.lighting import illuminate
 from shadekit.scene import Camera, DirectionalLight, Material, PointLight, Scene, Surface
 from shadekit.scenes import default_scene
 from shadekit.shading.fragment import Frame, render
+
+
+def _assert_weights_are_the_ray_hits(scene, fragments):
+    """The barycentrics the expected values below are built from are themselves right: where the
+    pixel ray meets the face, within the 1/256-pixel snap bound (tests/_raycast.py)."""
+    weights, tolerance, _, _ = fragment_weights(scene, fragments)
+    error = np.abs(fragments.barycentric[fragments.coverage] - weights).max(axis=-1)
+    assert (error <= tolerance).all(), error.max()
 
 
 @pytest.fixture(scope="module")
@@ -28,7 +37,9 @@ def test_flat_pixels_are_shades_face_colours(scene):
     colours = _per_surface(shade(scene, "flat"), fields.FLAT_RGB)
     covered = frame.coverage
     expected = np.array([colours[s][f] for s, f in zip(frame.surface_id[covered], frame.face_id[covered])])
-    assert np.array_equal(frame.rgb[covered], expected)
+    # The shade pass evaluates the same formula at the same centroids compiled (one sum per light, another
+    # operation order than numpy's illuminate): measured 6e-17 apart, a few ulp of values below 1.
+    np.testing.assert_allclose(frame.rgb[covered], expected, rtol=0, atol=1e-14)
     assert np.array_equal(frame.rgb[~covered], np.broadcast_to(scene.background, frame.rgb[~covered].shape))
 
 
@@ -42,7 +53,7 @@ def test_flat_back_faces_are_shades_flipped_face_colours():
     covered = frame.coverage
     assert covered.sum() > 1000 and not frame.fragments.front_facing[covered].any()
     colours = shade(scene, "flat").cell_data[fields.FLAT_RGB]
-    assert np.array_equal(frame.rgb[covered], colours[frame.face_id[covered]])
+    np.testing.assert_allclose(frame.rgb[covered], colours[frame.face_id[covered]], rtol=0, atol=1e-14)  # as above
     assert frame.diffuse[covered].min() > 0
     gouraud = render(scene, "gouraud")
     assert gouraud.diffuse[covered].min() > 0  # back-facing triangles use the flipped vertex colours
@@ -53,6 +64,7 @@ def test_gouraud_pixels_are_perspective_correct_mixes_of_vertex_colours(scene):
     colours = _per_surface(shade(scene, "gouraud"), fields.GOURAUD_RGB)
     fragments = frame.fragments
     assert fragments.perspective_correct
+    _assert_weights_are_the_ray_hits(scene, fragments)
     covered = frame.coverage
     for index, surface in enumerate(scene.surfaces):
         mask = frame.surface_id == index
@@ -72,6 +84,7 @@ def test_gouraud_loses_the_highlight_phong_keeps(scene):
 def test_phong_equals_illuminate_at_reconstructed_fragments(scene):
     frame = render(scene, "phong")
     fragments = frame.fragments
+    _assert_weights_are_the_ray_hits(scene, fragments)
     for index, surface in enumerate(scene.surfaces):
         mask = frame.surface_id == index
         corners = surface.prepared.triangles[frame.face_id[mask]]

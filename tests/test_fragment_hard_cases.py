@@ -11,6 +11,10 @@ rendered and compared with an independent float64 evaluation at the fragments:
   triangles), mixed with the barycentrics;
 - flat: ``illuminate`` at the face centroids with the face normal turned toward the eye.
 
+Those barycentrics are themselves checked against an independent float64 ray cast
+through each pixel centre (tests/_raycast.py, within the bound the 1/256-pixel vertex
+snap allows), so the expected values do not rest on the rasterizer's own numbers.
+
 Tolerance: 1e-12 absolute on every term (linear RGB, values of order 1), and
 ``rtol=1e-9`` where a light on the surface makes values large; 1e-8 absolute for
 the mesh at 1e6 from the origin, where one ulp of a coordinate is 1.2e-10.
@@ -22,6 +26,7 @@ import numpy as np
 import pytest
 import pyvista as pv
 
+from _raycast import fragment_weights
 from shadekit.lighting import illuminate
 from shadekit.scene import Camera, DirectionalLight, Material, PointLight, Scene, Surface
 from shadekit.shading.fragment import render
@@ -76,6 +81,10 @@ def _expected(scene: Scene, frame, model: str) -> dict:
 
 
 def _assert_agrees(scene, frame, model, *, atol=ATOL, rtol=0.0):
+    fragments = frame.fragments
+    weights, tolerance, _, _ = fragment_weights(scene, fragments)
+    error = np.abs(fragments.barycentric[fragments.coverage] - weights).max(axis=-1)
+    assert (error <= tolerance).all(), f"barycentrics off the pixel rays' hits by up to {error.max():.2e}"
     assert np.isfinite(frame.rgb).all()
     for name in TERMS:
         assert np.isfinite(getattr(frame, name)).all()
