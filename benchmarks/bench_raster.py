@@ -31,7 +31,7 @@ import pyvista as pv
 
 from shadekit.lighting import illuminate
 from shadekit.raster import rasterize
-from shadekit.raster.illumination import illuminate_samples, pack_lights, pack_material
+from shadekit.shading.kernels import illuminate_samples, pack_lights, pack_material
 from shadekit.scene import Material, PointLight
 from shadekit.scenes import mesh_scene
 from shadekit.shading.fragment import render, shade_fragments

@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings, strategies as st
 
 from shadekit.lighting import illuminate
-from shadekit.raster.illumination import illuminate_samples, pack_lights, pack_material
+from shadekit.shading.kernels import illuminate_samples, pack_lights, pack_material
 from shadekit.scene import DirectionalLight, Material, PointLight
 
 TERMS = ("ambient", "diffuse", "specular", "attenuation")

@@ -12,8 +12,8 @@ from pathlib import Path
 import shadekit
 
 PROBE = (
-    "import shadekit.raster.kernels as k, shadekit.raster.illumination as i, shadekit.raster.scanline as s\n"
-    "caches = [f._cache for f in (k.draw_depth, k.resolve, i.illuminate_samples, s._walk)]\n"
+    "import shadekit.raster.kernels as k, shadekit.shading.kernels as i, shadekit.raster.scanline as s\n"
+    "caches = [f._cache for f in (k.raster_bands, k.resolve, i.shade_samples, s._walk)]\n"
     "print(';'.join(getattr(c, '_cache_path', 'none') for c in caches))\n"
 )
 

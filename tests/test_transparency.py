@@ -147,11 +147,14 @@ def test_opaque_scene_does_not_run_the_fragment_list_pass(monkeypatch):
     scene = default_scene((80, 60))
     assert not plan(scene).runs("transparency")
 
-    def forbidden(*args, **kwargs):
-        raise AssertionError("the fragment-list pass ran for an opaque scene")
+    raster_bands = kernels.raster_bands
 
-    monkeypatch.setattr(kernels, "count_fragments", forbidden)
-    monkeypatch.setattr(kernels, "write_fragments", forbidden)
+    def nearest_only(mode, *args):
+        if mode != kernels.NEAREST:
+            raise AssertionError("the fragment-list pass ran for an opaque scene")
+        return raster_bands(mode, *args)
+
+    monkeypatch.setattr(kernels, "raster_bands", nearest_only)
     frame = render(scene, "phong")
     assert not frame.transparent and frame.kt is None and frame.layer_count is None
     assert "kt" not in frame.to_image().cell_data

@@ -40,10 +40,12 @@ class ScreenTriangles:
         1 / clip w, the weight of perspective-correct interpolation.
     triangles : (t,) x 3 int64
         Vertex indices, in draw order (source face order).
-    source_face : (t,) int64
-        Scene-wide index of the face each triangle is (or was clipped from).
-    clip_slot : (t,) int64
-        -1 for unclipped triangles, else the row of ``clip_barycentric``.
+    source_face_array : (t,) int64, or empty
+        Scene-wide index of the face each triangle is (or was clipped from); empty when
+        nothing was clipped or dropped (triangle t is face t). ``source_face`` is always full.
+    clip_slot_array : (t,) int64, or empty
+        -1 for unclipped triangles, else the row of ``clip_barycentric``; empty when
+        nothing was clipped. ``clip_slot`` is always full.
     clip_barycentric : (c, 3, 3) float64
         Barycentrics of each corner of a clipped triangle in its source face.
     face_offsets : (n_surfaces + 1,) int64
@@ -61,8 +63,8 @@ class ScreenTriangles:
     depth: np.ndarray
     inv_w: np.ndarray
     triangles: np.ndarray
-    source_face: np.ndarray
-    clip_slot: np.ndarray
+    source_face_array: np.ndarray
+    clip_slot_array: np.ndarray
     clip_barycentric: np.ndarray
     face_offsets: np.ndarray
     point_offsets: np.ndarray
@@ -72,10 +74,24 @@ class ScreenTriangles:
     def __post_init__(self):
         _freeze(self)
 
+    @cached_property
+    def source_face(self) -> np.ndarray:
+        """(t,) int64, scene-wide index of the face each drawn triangle is (or was clipped from)."""
+        if len(self.source_face_array):
+            return self.source_face_array
+        return _read_only(np.arange(len(self.triangles), dtype=np.int64))
+
+    @cached_property
+    def clip_slot(self) -> np.ndarray:
+        """(t,) int64, -1 for unclipped triangles, else the row of ``clip_barycentric``."""
+        if len(self.clip_slot_array):
+            return self.clip_slot_array
+        return _read_only(np.full(len(self.triangles), -1, np.int64))
+
     @property
     def n_clipped(self) -> int:
         """How many triangles clipping produced (0 when nothing crossed a plane)."""
-        return int(np.count_nonzero(self.clip_slot >= 0))
+        return int(np.count_nonzero(self.clip_slot_array >= 0))
 
 
 @dataclass(frozen=True, eq=False)

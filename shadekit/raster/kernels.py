@@ -180,9 +180,28 @@ def clip_triangles(clip, triangles, candidates, planes, n_vertices):
     return new_clip[:n_new], sub_triangles[:n_sub], sub_source[:n_sub], sub_barycentric[:n_sub]
 
 
+@kernel(inline=True)
+def _snap(cx, cy, cz, cw, width, height, limit):
+    """Window coordinates snapped to 1 / SUBPIXEL, NDC depth and 1 / w of one clip-space vertex."""
+    if cw > 0:  # vertices with w <= 0 are only used by triangles clipping replaces
+        x_window = min(max((cx / cw + 1.0) * (width / 2.0), -limit), limit)
+        y_window = min(max((cy / cw + 1.0) * (height / 2.0), -limit), limit)
+        return np.int64(np.rint(x_window * SUBPIXEL)), np.int64(np.rint(y_window * SUBPIXEL)), cz / cw, 1.0 / cw
+    return np.int64(0), np.int64(0), 0.0, 0.0
+
+
+@kernel(inline=True)
+def _outcode(planes, cx, cy, cz, cw):
+    code = 0
+    for p in range(planes.shape[0]):
+        if planes[p, 0] * cx + planes[p, 1] * cy + planes[p, 2] * cz + planes[p, 3] * cw < 0:
+            code |= 1 << p
+    return code
+
+
 @kernel(parallel=True)
 def snap_vertices(clip, planes, width, height, limit):
-    """Outcodes, snapped window coordinates, NDC depth and 1 / w of every vertex.
+    """Outcodes, snapped window coordinates, NDC depth and 1 / w of clip-space vertices.
 
     Parameters
     ----------
@@ -200,98 +219,162 @@ def snap_vertices(clip, planes, width, height, limit):
     inv_w : (n,) float64
     """
     n = clip.shape[0]
-    outcode = np.zeros(n, np.int64)
-    X = np.zeros(n, np.int64)
-    Y = np.zeros(n, np.int64)
-    z = np.zeros(n)
-    inv_w = np.zeros(n)
+    outcode = np.empty(n, np.int64)
+    X = np.empty(n, np.int64)
+    Y = np.empty(n, np.int64)
+    z = np.empty(n)
+    inv_w = np.empty(n)
     for v in prange(n):
-        code = 0
-        for p in range(planes.shape[0]):
-            if _plane_distance(planes[p], clip[v]) < 0:
-                code |= 1 << p
-        outcode[v] = code
-        w = clip[v, 3]
-        if w > 0:  # vertices with w <= 0 are only used by triangles clipping replaces
-            x_window = min(max((clip[v, 0] / w + 1.0) * (width / 2.0), -limit), limit)
-            y_window = min(max((clip[v, 1] / w + 1.0) * (height / 2.0), -limit), limit)
-            X[v] = np.int64(np.rint(x_window * SUBPIXEL))
-            Y[v] = np.int64(np.rint(y_window * SUBPIXEL))
-            z[v] = clip[v, 2] / w
-            inv_w[v] = 1.0 / w
+        outcode[v] = _outcode(planes, clip[v, 0], clip[v, 1], clip[v, 2], clip[v, 3])
+        X[v], Y[v], z[v], inv_w[v] = _snap(clip[v, 0], clip[v, 1], clip[v, 2], clip[v, 3], width, height, limit)
     return outcode, X, Y, z, inv_w
 
 
 @kernel(parallel=True)
-def classify_triangles(triangles, outcode):
-    """0: every corner inside every plane; 1: all corners outside one plane (dropped); 2: to clip."""
-    result = np.empty(triangles.shape[0], np.int8)
-    for t in prange(triangles.shape[0]):
-        a, b, c = outcode[triangles[t, 0]], outcode[triangles[t, 1]], outcode[triangles[t, 2]]
-        if (a | b | c) == 0:
-            result[t] = 0
-        elif (a & b & c) != 0:
-            result[t] = 1
+def transform_vertices(points, matrix, planes, width, height, limit):
+    """:func:`snap_vertices` of world points: the 4 x 4 clip matrix applied on the fly.
+
+    Parameters
+    ----------
+    points : (n, 3) float64, world positions
+    matrix : (4, 4) float64, world -> clip (projection @ view)
+
+    Returns
+    -------
+    outcode, X, Y, z, inv_w : as :func:`snap_vertices`
+    """
+    n = points.shape[0]
+    outcode = np.empty(n, np.int64)
+    X = np.empty(n, np.int64)
+    Y = np.empty(n, np.int64)
+    z = np.empty(n)
+    inv_w = np.empty(n)
+    for v in prange(n):
+        x, y, w_ = points[v, 0], points[v, 1], points[v, 2]
+        cx = matrix[0, 0] * x + matrix[0, 1] * y + matrix[0, 2] * w_ + matrix[0, 3]
+        cy = matrix[1, 0] * x + matrix[1, 1] * y + matrix[1, 2] * w_ + matrix[1, 3]
+        cz = matrix[2, 0] * x + matrix[2, 1] * y + matrix[2, 2] * w_ + matrix[2, 3]
+        cw = matrix[3, 0] * x + matrix[3, 1] * y + matrix[3, 2] * w_ + matrix[3, 3]
+        outcode[v] = _outcode(planes, cx, cy, cz, cw)
+        X[v], Y[v], z[v], inv_w[v] = _snap(cx, cy, cz, cw, width, height, limit)
+    return outcode, X, Y, z, inv_w
+
+
+@kernel(parallel=True)
+def setup_triangles(X, Y, outcode, triangles, width, height, band_height):
+    """Classify every triangle and find the bands of rows whose pixel centres it may cover.
+
+    Returns
+    -------
+    kind : (m,) int8, 0: every corner inside every plane; 1: all corners outside one
+        plane (dropped); 2: crosses a plane (to clip)
+    first_band, last_band : (m,) int64, the bands of ``band_height`` window rows its
+        bounding box reaches; ``first > last`` when it covers no pixel centre (sub-pixel
+        slivers, off screen, zero area, or kind != 0)
+    """
+    m = triangles.shape[0]
+    kind = np.empty(m, np.int8)
+    first_band = np.empty(m, np.int64)
+    last_band = np.empty(m, np.int64)
+    for t in prange(m):
+        a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
+        oa, ob, oc = outcode[a], outcode[b], outcode[c]
+        first_band[t], last_band[t] = 0, -1
+        if (oa | ob | oc) == 0:
+            kind[t] = 0
+        elif (oa & ob & oc) != 0:
+            kind[t] = 1
+            continue
         else:
-            result[t] = 2
-    return result
+            kind[t] = 2
+            continue
+        i0, i1 = _centre_range(min(X[a], X[b], X[c]), max(X[a], X[b], X[c]), width)
+        j0, j1 = _centre_range(min(Y[a], Y[b], Y[c]), max(Y[a], Y[b], Y[c]), height)
+        if i0 <= i1 and j0 <= j1 and _edge(X[a], Y[a], X[b], Y[b], X[c], Y[c]) != 0:
+            first_band[t], last_band[t] = j0 // band_height, j1 // band_height
+    return kind, first_band, last_band
 
 
-@kernel()
-def bin_rows(X, Y, triangles, width, height, band_height):
-    """Group triangles by the bands of ``band_height`` window rows whose centres they may cover.
+@kernel(parallel=True)
+def bin_bands(first_band, last_band, n_bands, n_chunks):
+    """Group triangles by band, keeping the draw order within each band (which decides depth ties).
 
-    Triangles that cover no pixel centre by their bounding box (sub-pixel slivers,
-    triangles off screen) are left out here. Within a band, triangles keep their
-    input order (the draw order, which decides depth ties).
+    Chunks of consecutive triangles are counted and written in parallel; band-major,
+    chunk-minor offsets keep each band's triangles in input order.
 
     Returns
     -------
     band_start : (n_bands + 1,) int64, band b's triangles are band_triangles[band_start[b]:band_start[b+1]]
     band_triangles : (total,) int64
     """
-    n_bands = (height + band_height - 1) // band_height
-    first_band = np.full(len(triangles), -1, np.int64)
-    last_band = np.full(len(triangles), -2, np.int64)
-    counts = np.zeros(n_bands + 1, np.int64)
-    for t in range(len(triangles)):
-        a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
-        i0, i1 = _centre_range(min(X[a], X[b], X[c]), max(X[a], X[b], X[c]), width)
-        j0, j1 = _centre_range(min(Y[a], Y[b], Y[c]), max(Y[a], Y[b], Y[c]), height)
-        if i0 > i1 or j0 > j1:
-            continue
-        first_band[t] = j0 // band_height
-        last_band[t] = j1 // band_height
-        for band in range(first_band[t], last_band[t] + 1):
-            counts[band + 1] += 1
-    band_start = np.cumsum(counts)
-    fill = band_start[:-1].copy()
-    band_triangles = np.empty(band_start[-1], np.int64)
-    for t in range(len(triangles)):
-        for band in range(first_band[t], last_band[t] + 1):
-            band_triangles[fill[band]] = t
-            fill[band] += 1
+    m = first_band.shape[0]
+    size = (m + n_chunks - 1) // n_chunks
+    counts = np.zeros((n_bands, n_chunks), np.int64)
+    for chunk in prange(n_chunks):
+        for t in range(chunk * size, min(m, (chunk + 1) * size)):
+            for band in range(first_band[t], last_band[t] + 1):
+                counts[band, chunk] += 1
+    starts = np.empty((n_bands, n_chunks), np.int64)
+    band_start = np.empty(n_bands + 1, np.int64)
+    total = 0
+    for band in range(n_bands):
+        band_start[band] = total
+        for chunk in range(n_chunks):
+            starts[band, chunk] = total
+            total += counts[band, chunk]
+    band_start[n_bands] = total
+    band_triangles = np.empty(total, np.int64)
+    for chunk in prange(n_chunks):
+        for t in range(chunk * size, min(m, (chunk + 1) * size)):
+            for band in range(first_band[t], last_band[t] + 1):
+                band_triangles[starts[band, chunk]] = t
+                starts[band, chunk] += 1
     return band_start, band_triangles
 
 
+#: What :func:`raster_bands` does with each covered pixel centre.
+NEAREST, COUNT, WRITE = 0, 1, 2
+
+
+@kernel(inline=True)
+def _in_front(z, other):
+    """The depth rule, in one place: OpenGL's ``GL_LEQUAL`` (VTK's): of two fragments at
+    equal depth, the one drawn later wins (is put in front)."""
+    return z <= other
+
+
 @kernel(parallel=True)
-def draw_depth(X, Y, Z, triangles, band_start, band_triangles, width, height, band_height, fill_rule):
-    """Depth-tested coverage: for every pixel, the nearest triangle and its NDC depth.
+def raster_bands(mode, X, Y, Z, triangles, band_start, band_triangles, width, height, band_height, fill_rule,
+                 depth, primitive, count, offsets):
+    """The rasterizer's one loop (tinyrenderer's shape): bounding box, edge functions, fill rule, then per mode.
 
-    The whole rasterizer in one loop (tinyrenderer's shape): bounding box, edge
-    functions, fill rule, depth test, write. Bands of rows run in parallel; each band
-    writes only its own rows.
+    Bands of rows run in parallel; each band writes only its own rows. Per covered
+    pixel centre, by ``mode``:
 
-    Returns
-    -------
-    depth : (H, W) float64, NDC z of the nearest fragment, +inf where uncovered
-    primitive : (H, W) int64, index of that triangle in ``triangles``, -1 where uncovered
+    - ``NEAREST``: the depth test (:func:`_in_front`) into ``depth`` / ``primitive``
+      (flat (H * W,) buffers, row 0 at the top; initialised here to +inf / -1);
+    - ``COUNT``: ``count`` += 1, every fragment (no depth test);
+    - ``WRITE``: the fragment into its pixel's next free slot of the flat lists
+      ``depth`` / ``primitive`` (pixel p owns ``offsets[p]:offsets[p + 1]``, the prefix
+      sum of COUNT's counts; ``count`` is the per-pixel fill, initialised to
+      ``offsets[:-1]``), then each pixel's list sorted front to back by an insertion
+      sort with :func:`_in_front` (stable: equal depths keep the later-drawn fragment
+      in front, so each list starts with NEAREST's winner).
+
+    Parameters
+    ----------
+    X, Y : (v,) int64, snapped window coordinates; Z : (v,) float64 NDC depth
+    triangles : (t, 3) int64; band_start, band_triangles : from :func:`bin_bands`
+    depth : float64, primitive : int64, count : int64 buffers as above (unused ones may be empty)
+    offsets : (H * W + 1,) int64 for WRITE (may be empty otherwise)
     """
-    depth = np.full((height, width), np.inf)
-    primitive = np.full((height, width), -1, np.int64)
     for band in prange(len(band_start) - 1):
         row_lo = band * band_height
         row_hi = min(height, row_lo + band_height) - 1
+        if mode == NEAREST:
+            for p in range((height - 1 - row_hi) * width, (height - row_lo) * width):
+                depth[p] = np.inf
+                primitive[p] = -1
         for k in range(band_start[band], band_start[band + 1]):
             t = band_triangles[k]
             a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
@@ -301,17 +384,40 @@ def draw_depth(X, Y, Z, triangles, band_start, band_triangles, width, height, ba
                 continue  # zero area on screen: OpenGL draws nothing
             for j in range(max(j0, row_lo), min(j1, row_hi) + 1):
                 wa, wb, wc, step_a, step_b, step_c = _row_start(X, Y, a, b, c, sign, i0, j)
-                row = height - 1 - j
+                pixel = (height - 1 - j) * width
                 for i in range(i0, i1 + 1):
                     if wa + tie_a > 0 and wb + tie_b > 0 and wc + tie_c > 0:
-                        z = (wa * Z[a] + wb * Z[b] + wc * Z[c]) * inv_area
-                        if z <= depth[row, i]:
-                            depth[row, i] = z
-                            primitive[row, i] = t
+                        p = pixel + i
+                        if mode == COUNT:
+                            count[p] += 1
+                        else:
+                            z = (wa * Z[a] + wb * Z[b] + wc * Z[c]) * inv_area
+                            if mode == NEAREST:
+                                if _in_front(z, depth[p]):
+                                    depth[p] = z
+                                    primitive[p] = t
+                            else:
+                                slot = count[p]
+                                if slot < offsets[p + 1]:
+                                    depth[slot] = z
+                                    primitive[slot] = t
+                                    count[p] = slot + 1
                     wa += step_a
                     wb += step_b
                     wc += step_c
-    return depth, primitive
+        if mode == WRITE:
+            for p in range((height - 1 - row_hi) * width, (height - row_lo) * width):
+                first = offsets[p]
+                for s in range(first + 1, count[p]):
+                    z = depth[s]
+                    drawn = primitive[s]
+                    q = s - 1
+                    while q >= first and _in_front(z, depth[q]):
+                        depth[q + 1] = depth[q]
+                        primitive[q + 1] = primitive[q]
+                        q -= 1
+                    depth[q + 1] = z
+                    primitive[q + 1] = drawn
 
 
 @kernel(inline=True)
@@ -332,7 +438,7 @@ def _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t, px, 
         wa, wb, wc = w0 * inv_w[a], w1 * inv_w[b], w2 * inv_w[c]
         total = wa + wb + wc
         w0, w1, w2 = wa / total, wb / total, wc / total
-    slot = clip_slot[t]
+    slot = clip_slot[t] if clip_slot.shape[0] > 0 else -1  # empty: nothing was clipped
     if slot >= 0:
         mix = clip_barycentric[slot]  # (corner, source vertex)
         s0 = w0 * mix[0, 0] + w1 * mix[1, 0] + w2 * mix[2, 0]
@@ -343,179 +449,62 @@ def _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t, px, 
 
 
 @kernel(parallel=True)
-def resolve(X, Y, inv_w, triangles, clip_slot, clip_barycentric, source, primitive, perspective):
-    """Barycentrics of each pixel's winning fragment, in its *source* triangle.
+def resolve(X, Y, inv_w, triangles, clip_slot, clip_barycentric, source, face_offsets, primitive, pixel, width,
+            height, perspective, screen_linear):
+    """What each fragment is: its barycentrics in its *source* face, facing, surface and face.
 
     Recomputes the three exact edge functions at the pixel centre (cheaper than
     storing them for every overdrawn fragment), divides by the area (screen-linear
     weights, the course's scanline), optionally makes them perspective-correct as
     OpenGL does (``b_k / w_k`` renormalised), and maps a clipped sub-triangle's
-    weights back to its source triangle (:func:`_source_weights`).
-
-    Returns
-    -------
-    barycentric : (H, W, 3) float64, 0 where uncovered
-    front : (H, W) bool, counter-clockwise on screen (OpenGL's gl_FrontFacing)
-    face : (H, W) int64, source triangle, -1 where uncovered
-    """
-    height, width = primitive.shape
-    barycentric = np.zeros((height, width, 3))
-    front = np.zeros((height, width), np.bool_)
-    face = np.full((height, width), -1, np.int64)
-    for row in prange(height):
-        py = SUBPIXEL * (height - 1 - row) + _HALF
-        for i in range(width):
-            t = primitive[row, i]
-            if t < 0:
-                continue
-            w0, w1, w2, ccw = _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t,
-                                              SUBPIXEL * i + _HALF, py, perspective)
-            barycentric[row, i, 0] = w0
-            barycentric[row, i, 1] = w1
-            barycentric[row, i, 2] = w2
-            front[row, i] = ccw
-            face[row, i] = source[t]
-    return barycentric, front, face
-
-
-# --------------------------------------------------------------------------- fragment lists
-# Transparency needs every fragment of a pixel, not only the nearest. The kernels
-# below run draw_depth's band loop without the depth test: once to count fragments per
-# pixel, once to write them into per-pixel lists stored flat (pixel p owns the slots
-# ``offsets[p]:offsets[p + 1]`` of one array, ``offsets`` the prefix sum of the
-# counts), each list then sorted front to back; resolve_fragments is resolve for every
-# fragment of the lists. Memory grows with the number of fragments, not with the
-# deepest pixel's count times the frame. They sit in this module because they call
-# its helpers.
-
-
-@kernel(parallel=True)
-def count_fragments(X, Y, triangles, band_start, band_triangles, width, height, band_height, fill_rule):
-    """How many triangles cover each pixel centre (every fragment, no depth test).
-
-    Same coverage rule as :func:`draw_depth` (edge functions, fill rule, zero-area
-    triangles skipped), so a pixel's count is the number of fragments OpenGL would
-    generate there.
-
-    Returns
-    -------
-    count : (H, W) int64, row 0 at the top
-    """
-    count = np.zeros((height, width), np.int64)
-    for band in prange(len(band_start) - 1):
-        row_lo = band * band_height
-        row_hi = min(height, row_lo + band_height) - 1
-        for k in range(band_start[band], band_start[band + 1]):
-            t = band_triangles[k]
-            a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
-            sign, tie_a, tie_b, tie_c, i0, i1, j0, j1, inv_area = _triangle_setup(X, Y, a, b, c, width, height,
-                                                                               fill_rule)
-            if sign == 0:
-                continue  # zero area on screen: OpenGL draws nothing
-            for j in range(max(j0, row_lo), min(j1, row_hi) + 1):
-                wa, wb, wc, step_a, step_b, step_c = _row_start(X, Y, a, b, c, sign, i0, j)
-                row = height - 1 - j
-                for i in range(i0, i1 + 1):
-                    if wa + tie_a > 0 and wb + tie_b > 0 and wc + tie_c > 0:
-                        count[row, i] += 1
-                    wa += step_a
-                    wb += step_b
-                    wc += step_c
-    return count
-
-
-@kernel(parallel=True)
-def write_fragments(X, Y, Z, triangles, band_start, band_triangles, width, height, band_height, fill_rule,
-                    offsets):
-    """Every fragment of every pixel, sorted front to back, into flat per-pixel lists.
-
-    The loop of :func:`count_fragments` writing each fragment into the next free slot
-    of its pixel's list (triangles of a band are visited in draw order), then an
-    insertion sort of each list by depth (lists are short; insertion sort is stable).
-    Of two fragments at exactly equal depth the later-drawn one is put in front, the
-    choice OpenGL's ``GL_LEQUAL`` makes, so each list starts with the z-buffer's winner.
+    weights back to its source triangle (:func:`_source_weights`). Serves the z-buffer
+    (``pixel`` empty: fragment f is pixel f, row-major, row 0 at the top; uncovered
+    where ``primitive < 0``) and the flat fragment lists (``pixel[f]`` its pixel).
 
     Parameters
     ----------
-    offsets : (H * W + 1,) int64, the prefix sum of :func:`count_fragments` (row-major
-        pixels, row 0 at the top): pixel p's fragments go to ``offsets[p]:offsets[p + 1]``
+    primitive : (n,) int64, row of ``triangles`` of each fragment, -1 = none
+    clip_slot, source : (t,) int64, or empty when no triangle was clipped (triangle t is face t)
+    pixel : (n,) or (0,) int64
+    face_offsets : (n_surfaces + 1,) int64, scene-wide face ranges of the surfaces
+    perspective : bool, the weights of ``barycentric``
+    screen_linear : bool, also return the screen-linear weights (else an empty array)
 
     Returns
     -------
-    depth : (n,) float64, NDC z of each fragment, ``n = offsets[-1]``
-    primitive : (n,) int64, row of ``triangles``
-    """
-    n = offsets[-1]
-    depth = np.full(n, np.inf)
-    primitive = np.full(n, -1, np.int64)
-    fill = offsets[:-1].copy()  # the next free slot of each pixel's list
-    for band in prange(len(band_start) - 1):
-        row_lo = band * band_height
-        row_hi = min(height, row_lo + band_height) - 1
-        for k in range(band_start[band], band_start[band + 1]):
-            t = band_triangles[k]
-            a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
-            sign, tie_a, tie_b, tie_c, i0, i1, j0, j1, inv_area = _triangle_setup(X, Y, a, b, c, width, height,
-                                                                               fill_rule)
-            if sign == 0:
-                continue  # zero area on screen: OpenGL draws nothing
-            for j in range(max(j0, row_lo), min(j1, row_hi) + 1):
-                wa, wb, wc, step_a, step_b, step_c = _row_start(X, Y, a, b, c, sign, i0, j)
-                pixel = (height - 1 - j) * width
-                for i in range(i0, i1 + 1):
-                    if wa + tie_a > 0 and wb + tie_b > 0 and wc + tie_c > 0:
-                        slot = fill[pixel + i]
-                        if slot < offsets[pixel + i + 1]:
-                            depth[slot] = (wa * Z[a] + wb * Z[b] + wc * Z[c]) * inv_area
-                            primitive[slot] = t
-                            fill[pixel + i] = slot + 1
-                    wa += step_a
-                    wb += step_b
-                    wc += step_c
-        for p in range((height - 1 - row_hi) * width, (height - row_lo) * width):
-            first = offsets[p]
-            for s in range(first + 1, fill[p]):
-                z = depth[s]
-                drawn = primitive[s]
-                q = s - 1
-                # `<=`: an equal-depth fragment drawn later moves in front (GL_LEQUAL).
-                while q >= first and z <= depth[q]:
-                    depth[q + 1] = depth[q]
-                    primitive[q + 1] = primitive[q]
-                    q -= 1
-                depth[q + 1] = z
-                primitive[q + 1] = drawn
-    return depth, primitive
-
-
-@kernel(parallel=True)
-def resolve_fragments(X, Y, inv_w, triangles, clip_slot, clip_barycentric, source, primitive, pixel, width, height,
-                      perspective):
-    """:func:`resolve` for every fragment of flat per-pixel lists.
-
-    Parameters
-    ----------
-    primitive : (n,) int64, row of ``triangles`` of each fragment
-    pixel : (n,) int64, its row-major pixel index (row 0 at the top)
-
-    Returns
-    -------
-    barycentric : (n, 3) float64, in the source triangle
-    front : (n,) bool, counter-clockwise on screen (OpenGL's gl_FrontFacing)
-    face : (n,) int64, source triangle
+    barycentric : (n, 3) float64, 0 where uncovered
+    linear : (n, 3) or (0, 3) float64, screen-linear weights when asked
+    front : (n,) bool, counter-clockwise on screen (OpenGL's gl_FrontFacing), False where uncovered
+    surface_id, face_id : (n,) int64, the surface and its face, -1 where uncovered
     """
     n = primitive.shape[0]
     barycentric = np.empty((n, 3))
+    linear = np.empty((n if screen_linear else 0, 3))
     front = np.empty(n, np.bool_)
-    face = np.empty(n, np.int64)
+    surface_id = np.empty(n, np.int64)
+    face_id = np.empty(n, np.int64)
+    listed = pixel.shape[0] > 0
     for f in prange(n):
         t = primitive[f]
-        row, i = pixel[f] // width, pixel[f] % width
-        w0, w1, w2, ccw = _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t,
-                                          SUBPIXEL * i + _HALF, SUBPIXEL * (height - 1 - row) + _HALF, perspective)
-        barycentric[f, 0] = w0
-        barycentric[f, 1] = w1
-        barycentric[f, 2] = w2
+        if t < 0:
+            barycentric[f, 0] = barycentric[f, 1] = barycentric[f, 2] = 0.0
+            if screen_linear:
+                linear[f, 0] = linear[f, 1] = linear[f, 2] = 0.0
+            front[f] = False
+            surface_id[f] = face_id[f] = -1
+            continue
+        p = pixel[f] if listed else f
+        px, py = SUBPIXEL * (p % width) + _HALF, SUBPIXEL * (height - 1 - p // width) + _HALF
+        w0, w1, w2, ccw = _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t, px, py,
+                                          perspective)
+        barycentric[f, 0], barycentric[f, 1], barycentric[f, 2] = w0, w1, w2
+        if screen_linear:
+            w0, w1, w2, ccw = _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t, px, py,
+                                              False)
+            linear[f, 0], linear[f, 1], linear[f, 2] = w0, w1, w2
         front[f] = ccw
-        face[f] = source[t]
-    return barycentric, front, face
+        face = source[t] if source.shape[0] > 0 else t  # empty: drawn triangle t is face t
+        surface = np.searchsorted(face_offsets, face, side="right") - 1
+        surface_id[f] = surface
+        face_id[f] = face - face_offsets[surface]
+    return barycentric, linear, front, surface_id, face_id

@@ -25,32 +25,33 @@ an ordinary ``Fragments``, are built on demand.
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from shadekit.raster import kernels
 from shadekit.raster.fragments import Fragments, LayeredFragments, ScreenTriangles
+from shadekit.raster.geometry import scene_geometry
 from shadekit.scene import Scene
 
-__all__ = ["rasterize", "rasterize_layers", "list_barycentric", "project", "BAND_HEIGHT"]
+__all__ = ["rasterize", "rasterize_layers", "rasterize_with_weights", "list_barycentric", "screen_linear_weights",
+           "project", "BAND_HEIGHT"]
 
 #: Rows per parallel work item of the raster loop.
 BAND_HEIGHT = 16
 #: The guard band: |x|, |y| up to this many pixels beyond the viewport are kept
 #: without clipping (keeps int64 edge functions exact: 2^20 px * 256 squared < 2^63).
 GUARD_PIXELS = 2 ** 19
+#: Empty index arrays: 'none' for the kernels' optional arguments (read-only for
+#: ``resolve``, writable for ``raster_bands``: numba compiles once per such flag).
+_NONE = np.zeros(0, np.int64)
+_NONE.flags.writeable = False
+_UNUSED = np.zeros(0, np.int64)
 
 
-def _scene_arrays(scene: Scene) -> tuple[np.ndarray, ...]:
-    """Every surface's points and triangles in one index space, and the face and point offsets."""
-    points, triangles, face_offsets, point_offsets = [], [], [0], [0]
-    for surface in scene.surfaces:
-        prepared = surface.prepared
-        points.append(prepared.points)
-        triangles.append(prepared.triangles + point_offsets[-1])
-        point_offsets.append(point_offsets[-1] + len(prepared.points))
-        face_offsets.append(face_offsets[-1] + len(prepared.triangles))
-    return (np.concatenate(points), np.ascontiguousarray(np.concatenate(triangles), dtype=np.int64),
-            np.asarray(face_offsets, dtype=np.int64), np.asarray(point_offsets, dtype=np.int64))
+def _read_only(array: np.ndarray) -> np.ndarray:
+    view = array.view()
+    view.flags.writeable = False
+    return view
 
 
 def project(scene: Scene, points) -> np.ndarray:
@@ -90,22 +91,39 @@ def _planes(width: int, height: int) -> np.ndarray:
                      [0, -1, 0, gy], [0, 1, 0, gy]], dtype=np.float64)
 
 
-def _screen_triangles(scene: Scene) -> ScreenTriangles:
-    """Project, classify, clip and snap every triangle of the scene."""
+def _clip_matrix(scene: Scene) -> np.ndarray:
+    camera = scene.camera
+    return np.ascontiguousarray(camera.projection_matrix(scene.aspect, scene.clipping_range()) @ camera.view_matrix(),
+                                dtype=np.float64)
+
+
+def _chunks() -> int:
+    """Work items of the parallel binning: a few per thread, so uneven chunks balance."""
+    return 4 * max(1, numba.get_num_threads())
+
+
+def _screen_triangles(scene: Scene) -> tuple[ScreenTriangles, np.ndarray, np.ndarray]:
+    """Project, classify, clip and snap every triangle; bin the drawn ones by band of rows.
+
+    Returns the screen triangles and the bands (``band_start``, ``band_triangles``).
+    """
     width, height = scene.size
-    points, triangles, face_offsets, point_offsets = _scene_arrays(scene)
-    clip = project(scene, points)
+    geometry = scene_geometry(scene.surfaces)
+    points, triangles = geometry.points, geometry.triangles
     planes = _planes(width, height)
     limit = 4.0 * GUARD_PIXELS
-    outcode, X, Y, z, inv_w = kernels.snap_vertices(clip, planes, width, height, limit)
-    kind = kernels.classify_triangles(triangles, outcode)
-    crossing = np.flatnonzero(kind == 2)
-    if not crossing.size and not kind.any():  # the common case: nothing to drop or clip
-        draw, source = triangles, np.arange(len(triangles), dtype=np.int64)
-        clip_slot = np.full(len(triangles), -1, np.int64)
+    n_bands = (height + BAND_HEIGHT - 1) // BAND_HEIGHT
+    outcode, X, Y, z, inv_w = kernels.transform_vertices(points, _clip_matrix(scene), planes, width, height, limit)
+    kind, first_band, last_band = kernels.setup_triangles(X, Y, outcode, triangles, width, height, BAND_HEIGHT)
+    crossing = np.flatnonzero(kind != 0)
+    if not crossing.size:  # the common case: nothing to drop or clip; empty arrays say so
+        draw, source = triangles, _NONE
+        clip_slot = _NONE
         sub_barycentric = np.zeros((0, 3, 3))
     else:
         kept = np.flatnonzero(kind == 0)
+        crossing = np.flatnonzero(kind == 2)
+        clip = project(scene, points)
         new_clip, sub_triangles, sub_source, sub_barycentric = kernels.clip_triangles(
             clip, triangles, crossing, planes, len(points))
         _, new_X, new_Y, new_z, new_inv_w = kernels.snap_vertices(new_clip, planes, width, height, limit)
@@ -117,20 +135,80 @@ def _screen_triangles(scene: Scene) -> ScreenTriangles:
         if len(sub_source):
             order = np.argsort(source, kind="stable")  # draw in face order, like OpenGL
             draw, source, clip_slot = draw[order], source[order], clip_slot[order]
-    return ScreenTriangles(
-        window_x=X, window_y=Y, depth=z, inv_w=inv_w,
-        triangles=np.ascontiguousarray(draw, dtype=np.int64), source_face=source.astype(np.int64, copy=False),
-        clip_slot=clip_slot, clip_barycentric=np.ascontiguousarray(sub_barycentric),
-        face_offsets=face_offsets, point_offsets=point_offsets, faces=triangles, subpixel=kernels.SUBPIXEL,
+        draw = np.ascontiguousarray(draw, dtype=np.int64)
+        no_codes = np.zeros(len(X), np.int64)  # every drawn corner is inside now
+        _, first_band, last_band = kernels.setup_triangles(X, Y, no_codes, draw, width, height, BAND_HEIGHT)
+    band_start, band_triangles = kernels.bin_bands(first_band, last_band, n_bands, _chunks())
+    screen = ScreenTriangles(
+        window_x=X, window_y=Y, depth=z, inv_w=inv_w, triangles=draw, source_face_array=source,
+        clip_slot_array=clip_slot, clip_barycentric=np.ascontiguousarray(sub_barycentric),
+        face_offsets=geometry.face_offsets, point_offsets=geometry.point_offsets, faces=triangles,
+        subpixel=kernels.SUBPIXEL,
     )
+    return screen, band_start, band_triangles
 
 
-def _surface_faces(screen: ScreenTriangles, face: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Scene-wide face ids (-1 = none) -> (surface index, face index in that surface)."""
-    covered = face >= 0
-    surface_id = np.where(covered, np.searchsorted(screen.face_offsets, face, side="right") - 1, -1)
-    face_id = np.where(covered, face - screen.face_offsets[np.maximum(surface_id, 0)], -1)
-    return surface_id, face_id
+
+def _resolve(screen: ScreenTriangles, primitive, pixel, size, perspective_correct: bool, screen_linear: bool):
+    """The resolve kernel on ``screen``: barycentrics, screen-linear weights, facing, surface and face."""
+    width, height = size
+    return kernels.resolve(screen.window_x, screen.window_y, screen.inv_w, screen.triangles, screen.clip_slot_array,
+                           screen.clip_barycentric, screen.source_face_array, screen.face_offsets,
+                           _read_only(np.ascontiguousarray(primitive, dtype=np.int64)), _read_only(pixel), width, height,
+                           perspective_correct, screen_linear)
+
+
+def rasterize_with_weights(scene: Scene, *, perspective_correct: bool = True,
+                           screen_linear: bool = False) -> tuple[Fragments, np.ndarray | None]:
+    """:func:`rasterize`, and optionally the screen-linear weights of the same fragments (no second pass).
+
+    Returns ``(fragments, linear)``, ``linear`` (H, W, 3) or None.
+    """
+    width, height = scene.size
+    screen, band_start, band_triangles = _screen_triangles(scene)
+    depth = np.empty(height * width)
+    primitive = np.empty(height * width, np.int64)
+    kernels.raster_bands(kernels.NEAREST, screen.window_x, screen.window_y, screen.depth, screen.triangles,
+                         band_start, band_triangles, width, height, BAND_HEIGHT, kernels.FILL_RULE, depth, primitive,
+                         _UNUSED, _UNUSED)
+    barycentric, linear, front, surface_id, face_id = _resolve(screen, primitive, _NONE, scene.size,
+                                                               perspective_correct, screen_linear)
+    image = (height, width)
+    fragments = Fragments(surface_id=surface_id.reshape(image), face_id=face_id.reshape(image),
+                          barycentric=barycentric.reshape(height, width, 3), depth=depth.reshape(image),
+                          coverage=primitive.reshape(image) >= 0, front_facing=front.reshape(image),
+                          primitive_id=primitive.reshape(image), perspective_correct=perspective_correct,
+                          screen=screen)
+    return fragments, (linear.reshape(height, width, 3) if screen_linear else None)
+
+
+def screen_linear_weights(fragments: Fragments) -> np.ndarray:
+    """The screen-linear barycentrics of ``fragments``' pixels (the course's scanline weights), no re-rasterizing.
+
+    Parameters
+    ----------
+    fragments : Fragments
+
+    Returns
+    -------
+    numpy.ndarray, shape (H, W, 3)
+        0 where uncovered.
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> scene = default_scene((40, 30))
+    >>> linear = screen_linear_weights(rasterize(scene))
+    >>> bool((linear == rasterize(scene, perspective_correct=False).barycentric).all())
+    True
+    """
+    if not isinstance(fragments, Fragments):
+        raise TypeError(f"fragments must be Fragments (from rasterize), got {type(fragments).__name__}")
+    if not fragments.perspective_correct:
+        return fragments.barycentric
+    height, width = fragments.face_id.shape
+    barycentric = _resolve(fragments.screen, fragments.primitive_id.ravel(), _NONE, fragments.size, False, False)[0]
+    return barycentric.reshape(height, width, 3)
 
 
 def _check_arguments(scene, perspective_correct) -> None:
@@ -174,20 +252,7 @@ def rasterize(scene: Scene, *, perspective_correct: bool = True) -> Fragments:
     True
     """
     _check_arguments(scene, perspective_correct)
-    width, height = scene.size
-    screen = _screen_triangles(scene)
-    X, Y = screen.window_x, screen.window_y
-    band_start, band_triangles = kernels.bin_rows(X, Y, screen.triangles, width, height, BAND_HEIGHT)
-    depth, primitive = kernels.draw_depth(X, Y, screen.depth, screen.triangles, band_start, band_triangles,
-                                          width, height, BAND_HEIGHT, kernels.FILL_RULE)
-    barycentric, front, face = kernels.resolve(X, Y, screen.inv_w, screen.triangles, screen.clip_slot,
-                                               screen.clip_barycentric, screen.source_face, primitive,
-                                               perspective_correct)
-    coverage = face >= 0
-    surface_id, face_id = _surface_faces(screen, face)
-    return Fragments(surface_id=surface_id, face_id=face_id, barycentric=barycentric, depth=depth,
-                     coverage=coverage, front_facing=front & coverage, primitive_id=primitive,
-                     perspective_correct=perspective_correct, screen=screen)
+    return rasterize_with_weights(scene, perspective_correct=perspective_correct)[0]
 
 
 def rasterize_layers(scene: Scene, *, perspective_correct: bool = True) -> LayeredFragments:
@@ -224,30 +289,24 @@ def rasterize_layers(scene: Scene, *, perspective_correct: bool = True) -> Layer
     """
     _check_arguments(scene, perspective_correct)
     width, height = scene.size
-    screen = _screen_triangles(scene)
-    X, Y = screen.window_x, screen.window_y
-    band_start, band_triangles = kernels.bin_rows(X, Y, screen.triangles, width, height, BAND_HEIGHT)
-    count = kernels.count_fragments(X, Y, screen.triangles, band_start, band_triangles, width, height, BAND_HEIGHT,
-                                    kernels.FILL_RULE)
+    screen, band_start, band_triangles = _screen_triangles(scene)
+    args = (screen.window_x, screen.window_y, screen.depth, screen.triangles, band_start, band_triangles,
+            width, height, BAND_HEIGHT, kernels.FILL_RULE)
+    count = np.zeros(height * width, np.int64)
+    kernels.raster_bands(kernels.COUNT, *args, np.zeros(0), _UNUSED, count, _UNUSED)
     offsets = np.zeros(height * width + 1, np.int64)
-    np.cumsum(count.ravel(), out=offsets[1:])
-    depth, primitive = kernels.write_fragments(X, Y, screen.depth, screen.triangles, band_start, band_triangles,
-                                               width, height, BAND_HEIGHT, kernels.FILL_RULE, offsets)
-    pixel = np.repeat(np.arange(height * width, dtype=np.int64), count.ravel())
-    barycentric, front, face = _resolve_fragments(screen, primitive, pixel, (width, height), perspective_correct)
-    surface_id, face_id = _surface_faces(screen, face)
+    np.cumsum(count, out=offsets[1:])
+    depth = np.full(offsets[-1], np.inf)
+    primitive = np.full(offsets[-1], -1, np.int64)
+    fill = offsets[:-1].copy()  # the next free slot of each pixel's list
+    kernels.raster_bands(kernels.WRITE, *args, depth, primitive, fill, offsets)
+    pixel = np.repeat(np.arange(height * width, dtype=np.int64), count)
+    barycentric, _, front, surface_id, face_id = _resolve(screen, primitive, pixel, (width, height),
+                                                          perspective_correct, False)
     return LayeredFragments(offsets=offsets, pixel=pixel, fragment_surface_id=surface_id, fragment_face_id=face_id,
                             fragment_barycentric=barycentric, fragment_depth=depth, fragment_front_facing=front,
-                            fragment_primitive_id=primitive, count=count, perspective_correct=perspective_correct,
-                            screen=screen)
-
-
-def _resolve_fragments(screen: ScreenTriangles, primitive, pixel, size, perspective_correct: bool):
-    """Barycentrics (in the source face), front-facing flags and source faces of listed fragments."""
-    width, height = size
-    return kernels.resolve_fragments(screen.window_x, screen.window_y, screen.inv_w, screen.triangles,
-                                     screen.clip_slot, screen.clip_barycentric, screen.source_face,
-                                     np.asarray(primitive), np.asarray(pixel), width, height, perspective_correct)
+                            fragment_primitive_id=primitive, count=count.reshape(height, width),
+                            perspective_correct=perspective_correct, screen=screen)
 
 
 def list_barycentric(layers: LayeredFragments, *, perspective_correct: bool) -> np.ndarray:
@@ -279,6 +338,5 @@ def list_barycentric(layers: LayeredFragments, *, perspective_correct: bool) -> 
         raise TypeError(f"perspective_correct must be a bool, got {perspective_correct!r}")
     if perspective_correct == layers.perspective_correct:
         return layers.fragment_barycentric
-    barycentric, _, _ = _resolve_fragments(layers.screen, layers.fragment_primitive_id, layers.pixel, layers.size,
-                                           perspective_correct)
-    return barycentric
+    return _resolve(layers.screen, layers.fragment_primitive_id, layers.pixel, layers.size, perspective_correct,
+                    False)[0]

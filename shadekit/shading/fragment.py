@@ -32,13 +32,13 @@ import pyvista as pv
 
 from shadekit import fields
 from shadekit._validate import as_choice
-from shadekit.lighting import Illumination, illuminate, view_vectors
 from shadekit.plan import plan as make_plan
-from shadekit.raster import Fragments, LayeredFragments, rasterize
-from shadekit.raster import illumination as compiled
+from shadekit.raster import Fragments, LayeredFragments
+from shadekit.raster.geometry import scene_geometry
+from shadekit.raster.rasterize import rasterize_with_weights
 from shadekit.raster.scanline import scanline_interpolate
 from shadekit.scene import Scene
-from shadekit.shading.surface import sample_points, toward_viewer
+from shadekit.shading import kernels
 
 __all__ = ["Frame", "fragment_positions", "render", "shade_fragments", "shade_fragment_list", "MODELS"]
 
@@ -181,23 +181,6 @@ class Frame:
         return image
 
 
-def _sample_terms(scene: Scene, index: int, model: str, terms, *, flipped: bool = False) -> Illumination:
-    """shade()'s per-face or per-vertex terms, by the same calls; optionally with negated normals.
-
-    Flat: faces seen from behind already have their normal flipped (``toward_viewer``,
-    shade()'s two-sided rule, which at a face centroid decides what ``gl_FrontFacing``
-    decides per fragment), so one evaluation serves both sides. Gouraud: vertices
-    have no facing, so back-facing triangles use a second evaluation (``flipped``).
-    """
-    surface = scene.surfaces[index]
-    points, normals = sample_points(surface, model)
-    V = view_vectors(points, scene.camera)
-    if model == "flat":
-        normals = toward_viewer(normals, V)
-    return illuminate(points, -normals if flipped else normals, V, scene.lights, surface.material,
-                      scene.ambient, terms=terms)
-
-
 def _surface_groups(surface_id: np.ndarray, n_surfaces: int):
     """``(index, rows)`` for each surface with fragments: the rows of ``surface_id`` equal to it, ascending."""
     if n_surfaces <= 8:  # a few comparison passes beat a sort
@@ -215,25 +198,111 @@ def _surface_groups(surface_id: np.ndarray, n_surfaces: int):
             yield index, order[bounds[index]:bounds[index + 1]]
 
 
-def _interpolate(values: np.ndarray, corners: np.ndarray, weights: np.ndarray) -> np.ndarray:
-    """``sum_k weights[:, k] * values[corners[:, k]]``: (p, 3) from (n, 3), (p, 3) and (p, 3)."""
-    return (weights[:, 0, None] * values[corners[:, 0]] + weights[:, 1, None] * values[corners[:, 1]]
-            + weights[:, 2, None] * values[corners[:, 2]])
+def _frozen(array, dtype) -> np.ndarray:
+    """A read-only C-contiguous view: the kernels then see one array type, so compile once."""
+    view = np.ascontiguousarray(array, dtype=dtype).view()
+    view.flags.writeable = False
+    return view
 
 
-def _phong_terms(scene: Scene, index: int, faces, position_weights, normal_weights, front,
-                 terms) -> tuple[np.ndarray, ...]:
-    """The model at fragments: world positions, interpolated, renormalised, two-sided normals."""
-    surface = scene.surfaces[index]
-    prepared = surface.prepared
-    positions, normals = compiled.fragment_geometry(faces, position_weights, normal_weights, front,
-                                                    prepared.triangles, prepared.points, prepared.vertex_normals)
-    camera = scene.camera
-    # As view_vectors (and shade()): V = normalize(eye - P), or constant for a parallel camera.
-    view = -np.asarray(camera.direction, float) if camera.parallel else np.asarray(camera.position, float)
-    return compiled.illuminate_samples(positions, normals, view, not camera.parallel,
-                                       *compiled.pack_lights(scene.lights),
-                                       *compiled.pack_material(surface.material, scene.ambient, terms))
+def _viewer(camera) -> tuple[np.ndarray, bool]:
+    """As view_vectors (and shade()): V = normalize(eye - P), or constant for a parallel camera."""
+    if camera.parallel:
+        return _frozen(-np.asarray(camera.direction, float), np.float64), False
+    return _frozen(camera.position, np.float64), True
+
+
+_NO_WEIGHTS = _frozen(np.zeros((0, 0)), np.float64)
+
+
+def shade_arrays(scene: Scene, model: str, surface_id, face_id, front_facing, barycentric, weights=None,
+                 visibility=None, *, plan=None) -> tuple[np.ndarray, ...]:
+    """The shade pass on flat arrays of fragments: one compiled pass, whatever the model.
+
+    Flat lights the faces these fragments show, Gouraud the vertices of those faces
+    (a second time with negated normals only for the vertices of faces that show
+    their back), Phong each fragment (:mod:`shadekit.shading.kernels`).
+
+    Parameters
+    ----------
+    scene : Scene
+    model : {"flat", "gouraud", "phong"}
+    surface_id, face_id : array_like of int, shape (n,)
+        Each fragment's surface and face in it; -1 where there is none (background).
+    front_facing : array_like of bool, shape (n,)
+    barycentric : array_like, shape (n, 3)
+        Perspective-correct weights (world positions are where the fragment is).
+    weights : array_like, shape (n, 3), optional
+        Weights to interpolate colours / normals with instead of ``barycentric``.
+    visibility : array_like, shape (n_lights, n), optional
+        The share of each light that reaches each fragment (0 shadowed, 1 lit); all 1 if None.
+    plan : Plan, optional, keyword-only
+        ``shadekit.plan(scene)``: the terms each surface runs.
+
+    Returns
+    -------
+    rgb, ambient, diffuse, specular : numpy.ndarray, shape (n, 3)
+        ``rgb`` is the scene's background where there is no fragment.
+
+    Examples
+    --------
+    >>> from shadekit.raster import rasterize
+    >>> from shadekit.scenes import default_scene
+    >>> scene = default_scene((40, 30))
+    >>> f = rasterize(scene)
+    >>> rgb, *_ = shade_arrays(scene, "flat", f.surface_id.ravel(), f.face_id.ravel(), f.front_facing.ravel(),
+    ...                        f.barycentric.reshape(-1, 3))
+    >>> rgb.shape
+    (1200, 3)
+    """
+    as_choice(model, "model", MODELS)
+    plan = make_plan(scene) if plan is None else plan
+    geometry = scene_geometry(scene.surfaces)
+    code = kernels.MODEL_CODES[model]
+    surface_id, face_id = _frozen(surface_id, np.int64), _frozen(face_id, np.int64)
+    front_facing = _frozen(front_facing, np.bool_)
+    position_weights = _frozen(barycentric, np.float64)
+    weights = position_weights if weights is None else _frozen(weights, np.float64)
+    n = len(surface_id)
+    if face_id.shape != (n,) or front_facing.shape != (n,) or position_weights.shape != (n, 3) \
+            or weights.shape != (n, 3):
+        raise ValueError("surface_id, face_id, front_facing must have shape (n,) and the barycentrics (n, 3), got "
+                         f"{surface_id.shape}, {face_id.shape}, {front_facing.shape}, {position_weights.shape}, "
+                         f"{weights.shape}")
+    if n and surface_id.max() >= len(scene.surfaces):
+        raise ValueError(f"surface_id must index scene.surfaces (0 .. {len(scene.surfaces) - 1}) or be -1")
+    n_lights = len(scene.lights)
+    if visibility is None:
+        visibility = _NO_WEIGHTS
+    else:
+        visibility = _frozen(visibility, np.float64)
+        if visibility.shape != (n_lights, n):
+            raise ValueError(f"visibility must have shape (n_lights, n) = ({n_lights}, {n}), got {visibility.shape}")
+    lights = tuple(_frozen(a, a.dtype) for a in kernels.pack_lights(scene.lights))
+    materials = tuple(_frozen(a, a.dtype) for a in kernels.pack_materials(
+        [surface.material for surface in scene.surfaces], scene.ambient, [p.terms for p in plan.surfaces]))
+    view, from_eye = _viewer(scene.camera)
+    triangles = _frozen(geometry.triangles, np.int64)
+    points, vertex_normals = _frozen(geometry.points, np.float64), _frozen(geometry.vertex_normals, np.float64)
+    face_offsets = _frozen(geometry.face_offsets, np.int64)
+    if code == kernels.PHONG:
+        front_weights = back_weights = _NO_WEIGHTS
+    else:
+        if code == kernels.FLAT:
+            samples = (_frozen(geometry.face_centroids, np.float64), _frozen(geometry.face_normals, np.float64),
+                       face_offsets)
+        else:
+            samples = (points, vertex_normals, _frozen(geometry.point_offsets, np.int64))
+        need_front, need_back = kernels.mark_samples(code, surface_id, face_id, front_facing, face_offsets,
+                                                     triangles, len(samples[0]))
+        kind, vector, _, coefficients, clamp = lights
+        _, _, _, shininess, blinn, flags = materials
+        front_weights, back_weights = (_frozen(w, np.float64) for w in kernels.light_samples(
+            _frozen(need_front, np.uint8), _frozen(need_back, np.uint8), *samples, code == kernels.FLAT, view,
+            from_eye, kind, vector, coefficients, clamp, shininess, blinn, flags))
+    return kernels.shade_samples(code, surface_id, face_id, front_facing, position_weights, weights, visibility,
+                                 face_offsets, triangles, points, vertex_normals, front_weights, back_weights, view,
+                                 from_eye, *lights, *materials, _frozen(scene.background, np.float64))
 
 
 def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = True,
@@ -304,10 +373,10 @@ def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = Tr
         from shadekit.shadows.shaded import render_shadowed  # shadows build on this module
 
         return render_shadowed(scene, model, perspective_correct=perspective_correct)
-    fragments = rasterize(scene, perspective_correct=True)
+    fragments, screen_linear = rasterize_with_weights(scene, perspective_correct=True,
+                                                      screen_linear=not perspective_correct)
     if scanline:
         return _scanline_gouraud(scene, fragments, plan=current_plan)
-    screen_linear = None if perspective_correct else rasterize(scene, perspective_correct=False).barycentric
     return shade_fragments(scene, fragments, model, screen_barycentric=screen_linear, plan=current_plan)
 
 
@@ -350,34 +419,72 @@ def fragment_positions(scene: Scene, fragments: Fragments) -> np.ndarray:
 
 
 def _scanline_gouraud(scene: Scene, fragments: Fragments, *, plan=None) -> Frame:
-    """Gouraud with the course's incremental scanline: the three terms as 9 channels."""
+    """Gouraud with the course's incremental scanline: the three terms as 9 channels per vertex.
+
+    The vertices are lit by the same kernels as every model (only those of faces that
+    own a pixel; negated normals only for faces that show their back), then their
+    terms are walked along the spans.
+    """
     plan = make_plan(scene) if plan is None else plan
-    front, back = [], []
-    for index in range(len(scene.surfaces)):
-        terms = plan.surfaces[index].terms
-        for side, flipped in ((front, False), (back, True)):
-            lit = _sample_terms(scene, index, "gouraud", terms, flipped=flipped)
-            side.append(np.hstack([lit.ambient, lit.diffuse, lit.specular]))
-    walked = scanline_interpolate(fragments, front, back_values=back)
+    geometry = scene_geometry(scene.surfaces)
+    n_points = geometry.n_points
+    # Each vertex's terms as the shade pass makes them: shade each vertex as a "fragment" at its own corner.
+    corner = np.zeros((n_points, 3))
+    vertex_face = np.full(n_points, -1, np.int64)
+    vertex_corner = np.zeros(n_points, np.int64)
+    for k in range(3):  # any face using the vertex will do: the value at a corner is the vertex's own
+        vertex_face[geometry.triangles[:, k]] = np.arange(geometry.n_faces)
+        vertex_corner[geometry.triangles[:, k]] = k
+    used = vertex_face >= 0
+    vertex_face = np.where(used, vertex_face, 0)
+    corner[np.arange(n_points), vertex_corner] = 1.0
+    surface_of_face = np.searchsorted(geometry.face_offsets, vertex_face, side="right") - 1
+    surface_id = np.where(used, surface_of_face, -1)
+    face_id = np.where(used, vertex_face - geometry.face_offsets[np.maximum(surface_of_face, 0)], -1)
+    n = fragments.face_id.size
+    needs = kernels.mark_samples(kernels.GOURAUD, _frozen(fragments.surface_id.reshape(n), np.int64),
+                                 _frozen(fragments.face_id.reshape(n), np.int64),
+                                 _frozen(fragments.front_facing.reshape(n), np.bool_),
+                                 _frozen(geometry.face_offsets, np.int64), _frozen(geometry.triangles, np.int64),
+                                 n_points)
+    sides = []
+    for front, need in zip((True, False), needs):
+        seen = used & (need != 0)  # only the vertices of faces that own a pixel, on the side they show
+        _, ambient, diffuse, specular = shade_arrays(scene, "gouraud", np.where(seen, surface_id, -1),
+                                                     np.where(seen, face_id, -1), np.full(n_points, front), corner,
+                                                     plan=plan)
+        values = np.hstack([ambient, diffuse, specular])
+        sides.append([values[start:stop] for start, stop in zip(geometry.point_offsets[:-1], geometry.point_offsets[1:])])
+    walked = scanline_interpolate(fragments, sides[0], back_values=sides[1])
     ambient, diffuse, specular = walked[..., 0:3], walked[..., 3:6], walked[..., 6:9]
     rgb = ambient + diffuse + specular
     rgb[~fragments.coverage] = scene.background
     return Frame(model="gouraud", rgb=rgb, ambient=ambient, diffuse=diffuse, specular=specular, fragments=fragments)
 
 
-def shade_fragments(scene: Scene, fragments: Fragments, model: str, *, screen_barycentric=None,
+def shade_fragments(scene: Scene, fragments: Fragments, model: str, *, screen_barycentric=None, visibility=None,
                     plan=None) -> Frame:
-    """Shade already rasterized ``fragments`` of ``scene`` (see :func:`render`).
+    """Shade already rasterized ``fragments`` of ``scene``: relighting without rasterizing again.
+
+    ``rasterize(scene)`` once, then ``shade_fragments`` for every change of lights or
+    materials: the fragments depend only on the surfaces, the camera and the size, so
+    a scene built from the same ``Surface`` objects, camera and size under other
+    lights or materials shades from them directly. This is the way to move a light
+    interactively: only the shade pass runs (flat lights the visible faces, Gouraud
+    the visible vertices, Phong each covered pixel).
 
     Parameters
     ----------
     scene : Scene
-        The scene ``fragments`` were rasterized from.
+        The scene ``fragments`` were rasterized from, or one that differs from it only
+        in lights, materials, ambient or background.
     fragments : Fragments
-        From :func:`shadekit.raster.rasterize`, perspective-correct.
+        From :func:`shadekit.rasterize`, perspective-correct.
     model : {"flat", "gouraud", "phong"}
     screen_barycentric : (H, W, 3) array or None, keyword-only
         Weights to interpolate colours / normals with instead of ``fragments.barycentric``.
+    visibility : (n_lights, H, W) array or None, keyword-only
+        The share of each light reaching each pixel (0 in its shadow, 1 lit); all 1 if None.
     plan : Plan or None, keyword-only
         ``shadekit.plan(scene)`` if the caller has it already (computed here otherwise).
 
@@ -387,57 +494,41 @@ def shade_fragments(scene: Scene, fragments: Fragments, model: str, *, screen_ba
 
     Examples
     --------
-    >>> from shadekit.raster import rasterize
+    Rasterize once, then move the light and shade again:
+
+    >>> from shadekit import PointLight, Scene, rasterize
     >>> from shadekit.scenes import default_scene
     >>> scene = default_scene((40, 30))
-    >>> shade_fragments(scene, rasterize(scene), "gouraud").model
-    'gouraud'
+    >>> fragments = rasterize(scene)
+    >>> moved = Scene(scene.surfaces, [PointLight((1.5, 1.0, 2.5))], scene.camera, size=scene.size)
+    >>> before, after = shade_fragments(scene, fragments, "phong"), shade_fragments(moved, fragments, "phong")
+    >>> bool((before.rgb != after.rgb).any())
+    True
     """
+    if not isinstance(scene, Scene):
+        raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
+    if not isinstance(fragments, Fragments):
+        raise TypeError(f"fragments must be Fragments (from rasterize), got {type(fragments).__name__}")
     as_choice(model, "model", MODELS)
     if fragments.size != scene.size:
         raise ValueError(f"fragments must have the scene's size {scene.size}, got {fragments.size}")
+    if not fragments.perspective_correct:
+        raise ValueError("fragments must be perspective-correct (rasterize(scene)); pass screen-linear weights as "
+                         "screen_barycentric")
+    if fragments.screen.face_offsets[-1] != scene_geometry(scene.surfaces).face_offsets[-1]:
+        raise ValueError("fragments were rasterized from other surfaces than scene's (face counts differ)")
     width, height = scene.size
-    terms_out = [np.zeros((height * width, 3)) for _ in range(3)]
-    weights_image = fragments.barycentric if screen_barycentric is None else np.asarray(screen_barycentric, float)
-    plan = make_plan(scene) if plan is None else plan
-    for index in range(len(scene.surfaces)):
-        pixels, faces = fragments.pixels_of(index)
-        if pixels.size == 0:
-            continue
-        # World positions are always perspective-correct: they are where the fragment is.
-        values = _surface_terms(scene, index, model, plan.surfaces[index].terms, faces,
-                                fragments.barycentric.reshape(-1, 3)[pixels] if model == "phong" else None,
-                                weights_image.reshape(-1, 3)[pixels], fragments.front_facing.ravel()[pixels])
-        for out, value in zip(terms_out, values):
-            out[pixels] = value
-    ambient, diffuse, specular = (term.reshape(height, width, 3) for term in terms_out)
-    rgb = ambient + diffuse + specular
-    rgb[~fragments.coverage] = scene.background
-    return Frame(model=model, rgb=rgb, ambient=ambient, diffuse=diffuse, specular=specular, fragments=fragments)
-
-
-def _surface_terms(scene: Scene, index: int, model: str, terms, faces, position_weights, weights,
-                   front) -> tuple[np.ndarray, ...]:
-    """Ambient, diffuse, specular (k, 3) at k fragments of surface ``index``.
-
-    Flat and Gouraud gather shade()'s per-face / per-vertex terms (evaluated once per
-    call), Phong evaluates the model at each fragment (``position_weights`` locate it).
-    """
-    if model == "phong":
-        return _phong_terms(scene, index, faces, position_weights, weights, front, terms)
-    lit = _sample_terms(scene, index, model, terms)
-    sides = [(lit, front | (model == "flat"))]
-    if model == "gouraud" and not front.all():
-        sides.append((_sample_terms(scene, index, model, terms, flipped=True), ~front))
-    values = [np.empty((faces.size, 3)) for _ in range(3)]
-    triangles = scene.surfaces[index].prepared.triangles
-    for illumination, chosen in sides:
-        for out, term in zip(values, (illumination.ambient, illumination.diffuse, illumination.specular)):
-            if model == "flat":
-                out[chosen] = term[faces[chosen]]
-            else:
-                out[chosen] = _interpolate(term, triangles[faces[chosen]], weights[chosen])
-    return values
+    n = width * height
+    weights = None if screen_barycentric is None else np.asarray(screen_barycentric, float).reshape(n, 3)
+    if visibility is not None:
+        visibility = np.asarray(visibility, float).reshape(len(scene.lights), n)
+    rgb, ambient, diffuse, specular = shade_arrays(
+        scene, model, fragments.surface_id.reshape(n), fragments.face_id.reshape(n),
+        fragments.front_facing.reshape(n), fragments.barycentric.reshape(n, 3), weights, visibility,
+        plan=make_plan(scene) if plan is None else plan)
+    image = (height, width, 3)
+    return Frame(model=model, rgb=rgb.reshape(image), ambient=ambient.reshape(image), diffuse=diffuse.reshape(image),
+                 specular=specular.reshape(image), fragments=fragments)
 
 
 def shade_fragment_list(scene: Scene, model: str, surface_id, face_id, barycentric, front_facing, *,
@@ -478,23 +569,9 @@ def shade_fragment_list(scene: Scene, model: str, surface_id, face_id, barycentr
     True
     """
     as_choice(model, "model", MODELS)
-    surface_id = np.asarray(surface_id, dtype=np.int64)
-    face_id = np.asarray(face_id, dtype=np.int64)
-    position_weights = np.asarray(barycentric, dtype=np.float64)
-    front_facing = np.asarray(front_facing, dtype=bool)
-    weights_all = position_weights if screen_barycentric is None else np.asarray(screen_barycentric, np.float64)
-    n = len(surface_id)
-    if face_id.shape != (n,) or front_facing.shape != (n,) or position_weights.shape != (n, 3) \
-            or weights_all.shape != (n, 3):
-        raise ValueError("surface_id, face_id, front_facing must have shape (n,) and the barycentrics (n, 3)")
-    if n and (surface_id.min() < 0 or surface_id.max() >= len(scene.surfaces)):
+    surface_id = np.asarray(surface_id)
+    if len(surface_id) and surface_id.min() < 0:
         raise ValueError(f"surface_id must index scene.surfaces (0 .. {len(scene.surfaces) - 1})")
-    values = tuple(np.zeros((n, 3)) for _ in range(3))
-    plan = make_plan(scene)
-    for index, chosen in _surface_groups(surface_id, len(scene.surfaces)):
-        surface_values = _surface_terms(scene, index, model, plan.surfaces[index].terms, face_id[chosen],
-                                        position_weights[chosen] if model == "phong" else None,
-                                        weights_all[chosen], front_facing[chosen])
-        for out, value in zip(values, surface_values):
-            out[chosen] = value
-    return values
+    _, ambient, diffuse, specular = shade_arrays(scene, model, surface_id, face_id, front_facing, barycentric,
+                                                 screen_barycentric)
+    return ambient, diffuse, specular

@@ -8,21 +8,17 @@ rasterizer's own visible positions.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
-from shadekit.raster import rasterize
+from shadekit.raster.rasterize import rasterize_with_weights
 from shadekit.scene import Scene
 from shadekit.shading.fragment import Frame, fragment_positions, shade_fragments
 from shadekit.shadows.masks import pixel_shadows
 from shadekit.shadows.stencil import stencil_shadows
 
 __all__ = ["render_shadowed"]
-
-
-def _with_lights(scene: Scene, lights, ambient) -> Scene:
-    """The same surfaces (prepared once, shared) under other lights and ambient, no shadows."""
-    return Scene(scene.surfaces, lights, scene.camera, ambient=ambient, size=scene.size,
-                 background=scene.background)
 
 
 def render_shadowed(scene: Scene, model: str = "phong", *, perspective_correct: bool = True) -> Frame:
@@ -55,24 +51,13 @@ def render_shadowed(scene: Scene, model: str = "phong", *, perspective_correct: 
     ((48, 64), True)
     """
     method = scene.shadows or "zpass"
-    fragments = rasterize(scene, perspective_correct=True)
-    screen_linear = None if perspective_correct else rasterize(scene, perspective_correct=False).barycentric
+    fragments, screen_linear = rasterize_with_weights(scene, perspective_correct=True,
+                                                      screen_linear=not perspective_correct)
     if method.startswith("stencil-"):
         shadows = stencil_shadows(scene, method=method.removeprefix("stencil-"))
     else:
         shadows = pixel_shadows(scene, fragment_positions(scene, fragments), fragments.coverage, method=method)
-    ambient_only = shade_fragments(_with_lights(scene, [], scene.ambient), fragments, model,
-                                   screen_barycentric=screen_linear)
-    diffuse = np.zeros_like(ambient_only.ambient)
-    specular = np.zeros_like(ambient_only.ambient)
-    for index, light in enumerate(scene.lights):
-        direct = shade_fragments(_with_lights(scene, [light], (0.0, 0.0, 0.0)), fragments, model,
-                                 screen_barycentric=screen_linear)
-        reached = ~shadows.mask[index][..., None]
-        diffuse += np.where(reached, direct.diffuse, 0.0)
-        specular += np.where(reached, direct.specular, 0.0)
-    ambient = ambient_only.ambient
-    rgb = ambient + diffuse + specular
-    rgb[~fragments.coverage] = scene.background
-    return Frame(model=model, rgb=rgb, ambient=ambient, diffuse=diffuse, specular=specular, fragments=fragments,
-                 shadow_mask=shadows.any_light, shadow_count=shadows.count)
+    # One shade pass: each light's weights are multiplied by its visibility where they are summed.
+    frame = shade_fragments(scene, fragments, model, screen_barycentric=screen_linear,
+                            visibility=~np.asarray(shadows.mask, bool))
+    return dataclasses.replace(frame, shadow_mask=shadows.any_light, shadow_count=shadows.count)

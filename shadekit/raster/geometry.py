@@ -1,0 +1,103 @@
+"""Every surface of a scene in one index space: what the raster and shading kernels read.
+
+A scene of one surface uses its prepared arrays as they are (no copy); several
+surfaces are concatenated once and the result is kept while the surfaces live, so a
+scene that differs only in lights or materials (same ``Surface`` objects) reuses it.
+"""
+
+from __future__ import annotations
+
+import weakref
+from collections import OrderedDict
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["SceneGeometry", "scene_geometry"]
+
+#: How many multi-surface geometries are kept (least recently used dropped first).
+CACHE_SIZE = 4
+_cache: OrderedDict = OrderedDict()
+
+
+@dataclass(frozen=True, eq=False)
+class SceneGeometry:
+    """The scene's surfaces as one mesh. World frame, float64; indices int64, C-contiguous.
+
+    Attributes
+    ----------
+    points, vertex_normals : (n, 3)
+    triangles : (m, 3) int64, scene-wide vertex indices
+    face_normals, face_centroids : (m, 3)
+    face_offsets : (n_surfaces + 1,) int64, surface s owns faces ``face_offsets[s]:face_offsets[s+1]``
+    point_offsets : (n_surfaces + 1,) int64, and vertices ``point_offsets[s]:point_offsets[s+1]``
+    """
+
+    points: np.ndarray
+    vertex_normals: np.ndarray
+    triangles: np.ndarray
+    face_normals: np.ndarray
+    face_centroids: np.ndarray
+    face_offsets: np.ndarray
+    point_offsets: np.ndarray
+
+    @property
+    def n_faces(self) -> int:
+        return len(self.triangles)
+
+    @property
+    def n_points(self) -> int:
+        return len(self.points)
+
+
+def _contiguous(array, dtype) -> np.ndarray:
+    return np.ascontiguousarray(array, dtype=dtype)
+
+
+def _build(surfaces) -> SceneGeometry:
+    prepared = [surface.prepared for surface in surfaces]
+    point_offsets = np.cumsum([0] + [len(p.points) for p in prepared]).astype(np.int64)
+    face_offsets = np.cumsum([0] + [len(p.triangles) for p in prepared]).astype(np.int64)
+    if len(prepared) == 1:
+        only = prepared[0]
+        return SceneGeometry(_contiguous(only.points, np.float64), _contiguous(only.vertex_normals, np.float64),
+                             _contiguous(only.triangles, np.int64), _contiguous(only.face_normals, np.float64),
+                             _contiguous(only.face_centroids, np.float64), face_offsets, point_offsets)
+    triangles = np.concatenate([p.triangles.astype(np.int64) + offset for p, offset in zip(prepared, point_offsets)])
+    return SceneGeometry(np.concatenate([p.points for p in prepared]).astype(np.float64, copy=False),
+                         np.concatenate([p.vertex_normals for p in prepared]).astype(np.float64, copy=False),
+                         triangles, np.concatenate([p.face_normals for p in prepared]).astype(np.float64, copy=False),
+                         np.concatenate([p.face_centroids for p in prepared]).astype(np.float64, copy=False),
+                         face_offsets, point_offsets)
+
+
+def scene_geometry(surfaces) -> SceneGeometry:
+    """The surfaces' prepared meshes in one index space (built once per tuple of surfaces).
+
+    Parameters
+    ----------
+    surfaces : sequence of Surface
+
+    Returns
+    -------
+    SceneGeometry
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> geometry = scene_geometry(default_scene().surfaces)
+    >>> geometry.face_offsets.tolist()
+    [0, 144, 162]
+    """
+    surfaces = tuple(surfaces)
+    key = tuple(id(surface) for surface in surfaces)
+    entry = _cache.get(key)
+    if entry is not None and all(ref() is surface for ref, surface in zip(entry[0], surfaces)):
+        _cache.move_to_end(key)
+        return entry[1]
+    geometry = _build(surfaces)
+    _cache[key] = (tuple(weakref.ref(surface) for surface in surfaces), geometry)
+    weakref.finalize(surfaces[0], _cache.pop, key, None)  # arrays die with their surfaces
+    while len(_cache) > CACHE_SIZE:
+        _cache.popitem(last=False)
+    return geometry
