@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import pyvista as pv
 
 from shadekit.scene import Camera, Material, PointLight, Scene, Surface
@@ -10,7 +11,7 @@ from shadekit.scenes import default_scene, mesh_scene
 from shadekit.shading.fragment import render
 from shadekit.vtkref import vtk_render
 
-from conftest import interior, mesh_path
+from conftest import DETAILED_MESHES, interior, mesh_path
 
 
 def sphere_over_plane(size=(240, 180)) -> Scene:
@@ -42,8 +43,9 @@ def test_phong_matches_vtk_on_sphere_over_plane():
     assert result["within_1"] >= 0.999, result  # measured: 1.0, max 1
 
 
-def test_phong_matches_vtk_on_the_bunny():
-    scene = mesh_scene(pv.read(mesh_path("stanford-bunny")), size=(240, 240))
+@pytest.mark.parametrize("name", DETAILED_MESHES)
+def test_phong_matches_vtk_on_the_bunny(name):
+    scene = mesh_scene(pv.read(mesh_path(name)), size=(240, 240))
     assert scene.lights[0].attenuates  # a point light with attenuation, as the issue asks
     result = agreement(scene)
     assert result["pixels"] > 5000

@@ -12,7 +12,7 @@ from shadekit.scene import Camera, Material, Scene, Surface
 from shadekit.scenes import default_scene, mesh_scene
 from shadekit.vtkref import screenshot, scene_plotter
 
-from conftest import mesh_path
+from conftest import DETAILED_MESHES, mesh_path
 
 
 def vtk_face_ids(scene: Scene) -> np.ndarray:
@@ -56,14 +56,14 @@ def _tie_scene() -> Scene:
                  size=(64, 64))
 
 
-@pytest.mark.parametrize("name", ["default", "ties", "bunny"])
+@pytest.mark.parametrize("name", ["default", "ties", *DETAILED_MESHES])
 def test_same_pixels_same_faces_as_vtk(name):
     if name == "default":
         scene = default_scene((300, 200))
     elif name == "ties":
         scene = _tie_scene()
     else:
-        scene = mesh_scene(pv.read(mesh_path("stanford-bunny")), size=(300, 300))
+        scene = mesh_scene(pv.read(mesh_path(name)), size=(300, 300))
     fragments = rasterize(scene)
     ours, theirs = scene_face_ids(fragments), vtk_face_ids(scene)
     covered = theirs >= 0

@@ -13,7 +13,7 @@ from shadekit.shadows.masks import (can_cast_shadows, is_convex, pixel_shadows, 
                                     visible_surface, with_vertex_shadow_mask)
 from shadekit.shadows.scenes import caster_over_plane
 
-from conftest import mesh_path
+from conftest import NON_MANIFOLD_MESHES, OPEN_MESHES, SCANNED_MESHES, Y_UP, mesh_path
 
 SIZE = (96, 72)
 
@@ -44,7 +44,7 @@ def check_agreement(scene, *, positions=None, coverage=None):
 
 
 def shared_scene(name, light, **kwargs):
-    return caster_over_plane(pv.read(mesh_path(name)), light=light, y_up=True, size=SIZE, **kwargs)
+    return caster_over_plane(pv.read(mesh_path(name)), light=light, y_up=Y_UP[name], size=SIZE, **kwargs)
 
 
 @pytest.mark.parametrize("light", ["directional", "point"])
@@ -57,20 +57,23 @@ def test_sphere_over_plane_counts_match_ray_casting_exactly(light):
         assert (result.count[0][covered] == truth.count[0][covered]).all()
 
 
+@pytest.mark.parametrize("name", SCANNED_MESHES)
 @pytest.mark.parametrize("light", ["directional", "point"])
-def test_bunny_over_plane(light):
-    truth, _ = check_agreement(shared_scene("stanford-bunny", light, gap=0.0))
+def test_bunny_over_plane(light, name):
+    truth, _ = check_agreement(shared_scene(name, light, gap=0.0))
     assert truth.mask[0].any()
 
 
+@pytest.mark.parametrize("name", OPEN_MESHES)
 @pytest.mark.parametrize("light", ["directional", "point"])
-def test_open_teapot(light):
-    truth, _ = check_agreement(shared_scene("teapot", light, gap=0.2))
+def test_open_teapot(light, name):
+    truth, _ = check_agreement(shared_scene(name, light, gap=0.2))
     assert truth.mask[0].any()
 
 
-def test_non_manifold_suzanne():
-    check_agreement(shared_scene("suzanne", "point"))
+@pytest.mark.parametrize("name", NON_MANIFOLD_MESHES)
+def test_non_manifold_suzanne(name):
+    check_agreement(shared_scene(name, "point"))
 
 
 def test_viewer_inside_a_shadow_volume():

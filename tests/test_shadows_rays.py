@@ -13,7 +13,7 @@ from shadekit.shadows.rays import (BVH, any_hit, build_bvh, closest_hit, count_h
                                    scene_bvh, shadow_rays)
 from shadekit.shadows.volumes import face_adjacency
 
-from conftest import mesh_path
+from conftest import SCANNED_MESHES, mesh_path
 
 
 def mesh_arrays(mesh):
@@ -61,8 +61,9 @@ def test_axis_rays_through_grid_vertices_hit_exactly_one_triangle():
     assert set(counts[~inside].tolist()) <= {0, 1}
 
 
-def test_bunny_rays_through_vertices_and_edges_cross_once():
-    bunny = pv.read(mesh_path("stanford-bunny")).clean()
+@pytest.mark.parametrize("name", SCANNED_MESHES)
+def test_bunny_rays_through_vertices_and_edges_cross_once(name):
+    bunny = pv.read(mesh_path(name)).clean()
     bunny = bunny.compute_normals(split_vertices=False, auto_orient_normals=False)
     points, triangles = np.asarray(bunny.points, float), bunny.regular_faces.astype(np.int64)
     normals = np.asarray(bunny.point_data["Normals"], float)

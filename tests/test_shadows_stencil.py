@@ -12,7 +12,7 @@ from shadekit.shading.fragment import fragment_positions, render
 from shadekit.shadows import caster_over_plane, pixel_shadows
 from shadekit.shadows.stencil import stencil_shadows
 
-from conftest import mesh_path
+from conftest import OPEN_MESHES, Y_UP, mesh_path
 
 SIZE = (120, 90)
 
@@ -39,9 +39,10 @@ def test_stencil_counts_match_shadow_rays_on_a_sphere(method, light):
     assert_agrees(caster_over_plane(light=light, size=SIZE), method)
 
 
+@pytest.mark.parametrize("name", OPEN_MESHES)
 @pytest.mark.parametrize("method", ["zpass", "zfail"])
-def test_stencil_counts_on_the_open_teapot(method):
-    scene = caster_over_plane(pv.read(mesh_path("teapot")), light="point", y_up=True, gap=0.2, size=SIZE)
+def test_stencil_counts_on_the_open_teapot(method, name):
+    scene = caster_over_plane(pv.read(mesh_path(name)), light="point", y_up=Y_UP[name], gap=0.2, size=SIZE)
     assert_agrees(scene, method)
 
 

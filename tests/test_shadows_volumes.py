@@ -14,7 +14,7 @@ from shadekit.shadows.scenes import caster_over_plane
 from shadekit.shadows.volumes import (FAR_CAP, NEAR_CAP, SIDE, ShadowVolumeWarning, face_adjacency, light_facing,
                                       shadow_volume, shadow_volumes, silhouette_edges)
 
-from conftest import mesh_path
+from conftest import NON_MANIFOLD_MESHES, OPEN_MESHES, Y_UP, mesh_path
 
 
 def net_edge_flow(volume):
@@ -78,10 +78,8 @@ def test_volume_is_closed_and_oriented(light):
 
 
 def test_open_and_non_manifold_casters_give_closed_volumes():
-    teapot = pv.read(mesh_path("teapot"))
-    suzanne = pv.read(mesh_path("suzanne"))
-    for mesh in (teapot, suzanne):
-        scene = caster_over_plane(mesh, light="point", y_up=True, size=(32, 24))
+    for name in dict.fromkeys(OPEN_MESHES + NON_MANIFOLD_MESHES):
+        scene = caster_over_plane(pv.read(mesh_path(name)), light="point", y_up=Y_UP[name], size=(32, 24))
         volume = shadow_volume(scene, scene.lights[0])
         assert (net_edge_flow(volume) == 0).all()
 

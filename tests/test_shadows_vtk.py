@@ -18,17 +18,22 @@ from shadekit.shadows.vtk_shadows import (MAX_CONE_ANGLE, _add_surfaces, _render
                                           vtk_shadows)
 from shadekit.vtkref import VTKFidelityWarning, screenshot, vtk_light, scene_plotter, vtk_render
 
-from conftest import mesh_path
+from conftest import DETAILED_MESHES, mesh_path
 
 SIZE = (160, 120)
 _CACHE: dict[str, ShadowComparison] = {}
 
 
 def comparison(name: str) -> ShadowComparison:
-    """compare_shadows of one of the standard scenes, computed once per session (repeats=1 for speed)."""
+    """compare_shadows of one of the standard scenes, computed once per session (repeats=1 for speed).
+
+    ``"bunny, <light>"`` is the bunny's scene; ``"bunny, <light>, <mesh>"`` the same scene with
+    another real scanned mesh (DETAILED_MESHES) in the bunny's place.
+    """
     if name not in _CACHE:
-        bunny = pv.read(mesh_path("stanford-bunny")) if name.startswith("bunny") else None
-        scene = shadow_scenes(SIZE, bunny=bunny, hard_cases=False)[name]
+        kind, light, *mesh = name.split(", ")
+        bunny = pv.read(mesh_path(mesh[0] if mesh else "stanford-bunny")) if kind == "bunny" else None
+        scene = shadow_scenes(SIZE, bunny=bunny, hard_cases=False)[f"{kind}, {light}"]
         _CACHE[name] = compare_shadows(scene, name=name, repeats=1)
     return _CACHE[name]
 
@@ -128,7 +133,8 @@ def test_fragment_positions_are_the_ray_cast_visible_points():
     assert np.abs(positions[both] - seen.positions[both]).max() < 1e-3
 
 
-@pytest.mark.parametrize("name", ["sphere, directional", "sphere, point", "bunny, directional", "bunny, point"])
+@pytest.mark.parametrize("name", ["sphere, directional", "sphere, point"]
+                         + [f"bunny, {light}, {mesh}" for mesh in DETAILED_MESHES for light in ("directional", "point")])
 def test_shadow_volumes_match_ground_truth_and_beat_vtk(name):
     result = comparison(name)
     assert result.misclassified["raycast"] == 0.0

@@ -23,9 +23,9 @@ def test_flat_agrees_with_vtk_flat_on_the_default_scene():
     assert stats["within_1"] >= 0.999 and stats["max"] <= 1
 
 
-def test_flat_agrees_with_vtk_flat_on_the_bunny(bunny):
-    stats = flat_agreement(coincident_flat_scene(mesh_scene(bunny, size=(240, 240))))
-    print("bunny, flat vs VTK flat:", stats)
+def test_flat_agrees_with_vtk_flat_on_the_bunny(detailed):
+    stats = flat_agreement(coincident_flat_scene(mesh_scene(detailed, size=(240, 240))))
+    print("real mesh, flat vs VTK flat:", stats)
     assert stats["pixels"] > 10000
     assert stats["within_1"] >= 0.999 and stats["max"] <= 1
 
