@@ -218,7 +218,12 @@ def test_float32_stays_float32(function):
     x = np.random.default_rng(2).random((7, 3)).astype(np.float32)
     out = function(x)
     assert out.dtype == np.float32
-    np.testing.assert_allclose(out, function(x.astype(np.float64)), atol=2e-4 * 360)
+    # float32's unit roundoff u = 2**-24: each output goes through at most ~8 float32 operations
+    # (min/max, differences, a division, * 60, the sector's offset, the wrap to [0, 360) or a 3x3
+    # matrix product), each off by at most u of a value no larger than the output's own scale
+    # (1 for channels, 360 for hue). Measured: 3e-8 to 1.6e-7 on channels, 1.3e-5 on hue.
+    u = 2.0 ** -24
+    np.testing.assert_allclose(out, function(x.astype(np.float64)), rtol=8 * u, atol=8 * u)
 
 
 def test_float32_round_trip_accuracy():

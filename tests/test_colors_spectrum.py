@@ -1,7 +1,5 @@
 """The spectrum: spectral colours, V(lambda), dominant wavelength and purity."""
 
-import importlib.util
-import time
 import warnings
 
 import numpy as np
@@ -19,8 +17,6 @@ from shadekit.colors import (
     wavelength_to_xy,
     wavelength_to_xyz,
 )
-
-HAVE_SCIPY = importlib.util.find_spec("scipy") is not None
 
 
 def test_srgb_primaries_dominant_wavelengths():
@@ -133,19 +129,7 @@ def test_srgb_curve_round_trip_and_white_point():
     np.testing.assert_allclose(rgb_to_xy([1.0, 1.0, 1.0]), [0.3127, 0.3290], atol=1e-12)
 
 
-def test_speed_against_colour_science_or_own_budget():
-    rgb = np.random.default_rng(2).random((10_000, 3))
-    dominant_wavelength(rgb[:10])  # loads the CIE tables once
-    start = time.perf_counter()
-    dominant_wavelength(rgb)
-    ours = time.perf_counter() - start
-    print(f"dominant_wavelength on 1e4 colours: {ours * 1e3:.1f} ms")
-    # colour-science needs ~1.5 s for the same (ARCHITECTURE.md); demand 20x less.
-    assert ours < 0.075
-
-
-@pytest.mark.skipif(not HAVE_SCIPY, reason="colour-science's dominant_wavelength needs scipy")
-def test_agrees_with_colour_science_where_it_is_right():  # pragma: no cover - needs scipy
+def test_agrees_with_colour_science_where_it_is_right():  # colour-science needs scipy: in the test extra
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         import colour
@@ -156,8 +140,7 @@ def test_agrees_with_colour_science_where_it_is_right():  # pragma: no cover - n
     np.testing.assert_allclose(dominant_wavelength(np.eye(3)), ref, atol=0.5)
 
 
-@pytest.mark.skipif(not HAVE_SCIPY, reason="colour-science's dominant_wavelength needs scipy")
-def test_right_where_colour_science_is_wrong():  # pragma: no cover - needs scipy
+def test_right_where_colour_science_is_wrong():
     nm = np.array([700.0, 720.0, 800.0])
     rgb = wavelength_to_rgb(nm)
     with warnings.catch_warnings():

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 import pyvista as pv
@@ -124,8 +122,10 @@ def test_plan_constant_halfway_for_blinn_with_everything_at_infinity(monkeypatch
     assert not plan(ellipsoid_scene(material=Material(ks=0.5, specular="blinn"))).runs("constant_halfway")
 
 
-def test_unneeded_terms_give_the_same_result_faster():
-    mesh = pv.ParametricEllipsoid(1.5, 1.0, 0.7, u_res=400, v_res=300).triangulate()
+def test_unneeded_terms_give_the_same_result_without_being_computed(monkeypatch):
+    """The planner's skip: the planned terms give the same colours and the highlight is never
+    evaluated (the time this saves is measured in benchmarks/bench_plan.py, not asserted here)."""
+    mesh = pv.ParametricEllipsoid(1.5, 1.0, 0.7, u_res=40, v_res=30).triangulate()
     material = Material(ks=0.0)
     lights = [PointLight((2, 1, 2))]  # attenuation (1, 0, 0): fat = 1
     scene = Scene([Surface(mesh, material)], lights, Camera((0, -5, 2)))
@@ -135,20 +135,29 @@ def test_unneeded_terms_give_the_same_result_faster():
     V /= np.linalg.norm(V, axis=1, keepdims=True)
     planned = plan(scene).surfaces[0].terms
     assert planned == {"ambient", "diffuse"}
+    import shadekit.lighting.model as model
 
-    def best_of(terms, repeats=5):
-        times = []
-        for _ in range(repeats):
-            start = time.perf_counter()
-            result = illuminate(points, normals, V, lights, material, scene.ambient, terms=terms)
-            times.append(time.perf_counter() - start)
-        return min(times), result
+    calls = {"specular": 0, "attenuation": 0}
+    phong, attenuation = model.phong_specular, model.attenuation
 
+    def counted_phong(*args, **kwargs):
+        calls["specular"] += 1
+        return phong(*args, **kwargs)
+
+    def counted_attenuation(*args, **kwargs):
+        calls["attenuation"] += 1
+        return attenuation(*args, **kwargs)
+
+    monkeypatch.setattr(model, "phong_specular", counted_phong)
+    monkeypatch.setattr(model, "attenuation", counted_attenuation)
     # a user who switched nothing off: ks = 0 is then still multiplied through
-    full_time, full = best_of({"ambient", "diffuse", "specular", "attenuation"})
-    fast_time, fast = best_of(planned)
+    full = illuminate(points, normals, V, lights, material, scene.ambient,
+                      terms={"ambient", "diffuse", "specular", "attenuation"})
+    assert calls == {"specular": 1, "attenuation": 1}
+    fast = illuminate(points, normals, V, lights, material, scene.ambient, terms=planned)
+    assert calls == {"specular": 1, "attenuation": 1}  # nothing more: neither term was evaluated
     np.testing.assert_allclose(fast.rgb, full.rgb, atol=1e-15)
-    assert fast_time < full_time
+    assert not fast.specular.any()
 
 
 def test_plan_shadows_only_where_asked_and_possible():

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 import pyvista as pv
@@ -160,20 +158,14 @@ def test_opaque_scene_does_not_run_the_fragment_list_pass(monkeypatch):
     assert "kt" not in frame.to_image().cell_data
 
 
-def test_opaque_path_same_pixels_less_time():
-    """The planner's skip: forcing the compositing on an opaque scene gives the same pixels, slower."""
+def test_opaque_path_same_pixels():
+    """The planner's skip: forcing the compositing on an opaque scene gives the same pixels bit for bit.
+
+    That the skipped pass is not run is test_opaque_scene_does_not_run_the_fragment_list_pass;
+    what it saves is timed in benchmarks/bench_plan.py (no timing assertion in the suite)."""
     scene = default_scene((120, 90))
     opaque, forced = render(scene, "phong"), render_transparent(scene, "phong")
     np.testing.assert_array_equal(opaque.rgb, forced.rgb)
-    # Interleaved runs and the fastest of each: robust to other jobs on a shared machine.
-    contenders = (("opaque", lambda: render(scene, "phong")), ("forced", lambda: render_transparent(scene, "phong")))
-    timings = {name: np.inf for name, _ in contenders}
-    for _ in range(7):
-        for name, function in contenders:
-            start = time.perf_counter()
-            function()
-            timings[name] = min(timings[name], time.perf_counter() - start)
-    assert timings["opaque"] < timings["forced"], timings
 
 
 def test_transparent_render_carries_kt_and_layer_count():

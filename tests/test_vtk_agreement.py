@@ -31,12 +31,40 @@ def test_flat_agrees_with_vtk_flat_on_the_bunny(detailed):
 
 
 def test_flat_differs_from_vtk_with_a_point_light_and_highlight():
-    """Measured, not hidden: VTK takes L and V per fragment, the course's flat at the centroid."""
+    """Measured, not hidden: VTK takes L and V per fragment, the course's flat at the centroid.
+
+    The difference is predicted here, not bounded loosely: VTK's flat is the local model at
+    each fragment with the face normal (flipped on back faces), which we evaluate with
+    ``illuminate``; VTK's pixels must match that prediction within 1 grey level (its float32
+    arithmetic and rounding, as where the two flat models coincide), and so the statistics of
+    ours against VTK's must be those of ours against the prediction, within 1 level
+    (triangle inequality, pixel by pixel). Measured: max 56, mean 5.18 either way.
+    """
+    from shadekit.lighting import illuminate
+    from shadekit.shading.fragment import fragment_positions, render
+
     scene = default_scene((240, 180))
     stats = flat_agreement(scene)
     print("default scene with point light and highlight, flat vs VTK flat:", stats)
-    assert stats["max"] > 5  # the two models really differ here ...
-    assert stats["mean"] < 15  # ... but the picture is the same scene
+    flat = render(scene, "flat")
+    fragments = flat.fragments
+    positions = fragment_positions(scene, fragments)
+    predicted = np.broadcast_to(scene.background, flat.rgb.shape).copy()
+    eye = np.asarray(scene.camera.position)
+    for index, surface in enumerate(scene.surfaces):
+        mask = fragments.surface_id == index
+        normals = surface.prepared.face_normals[fragments.face_id[mask]]
+        normals = normals * np.where(fragments.front_facing[mask], 1.0, -1.0)[:, None]
+        V = eye - positions[mask]
+        V /= np.linalg.norm(V, axis=-1, keepdims=True)
+        predicted[mask] = illuminate(positions[mask], normals, V, scene.lights, surface.material, scene.ambient).rgb
+    predicted = np.clip(np.rint(predicted * 255), 0, 255).astype(np.uint8)
+    interior = interior_mask(vtk_coverage(scene))
+    assert difference_stats(predicted, vtk_render(scene, "flat"), interior)["max"] <= 1
+    expected = difference_stats(flat.to_uint8(), predicted, interior)
+    assert expected["max"] > 40  # the two models really differ here (a highlight and a near light)
+    assert abs(stats["max"] - expected["max"]) <= 1
+    assert abs(stats["mean"] - expected["mean"]) <= 1
 
 
 def test_gouraud_matches_vtk_where_vertex_and_fragment_lighting_coincide():
