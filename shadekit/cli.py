@@ -35,7 +35,8 @@ def _parser() -> argparse.ArgumentParser:
     accuracy = bench_commands.add_parser(
         "accuracy", help="flat / Gouraud / Phong error against an exact ray-cast ellipsoid, and their time")
     accuracy.add_argument("--out", default="accuracy", help="folder for accuracy.csv, accuracy.json and the figure")
-    accuracy.add_argument("--levels", nargs="+", type=int, help="tessellation levels (segments around the ellipsoid)")
+    accuracy.add_argument("--levels", nargs="+", type=int,
+                          help="tessellation levels: latitude bands n_lat of the ellipsoid (2 n_lat segments around)")
     accuracy.add_argument("--size", nargs=2, type=int, metavar=("W", "H"), help="image size in pixels")
     accuracy.add_argument("--repeats", type=int, help="timed calls per run (median reported)")
     accuracy.add_argument("--no-progress", action="store_true", help="no progress bar")

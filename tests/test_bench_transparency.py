@@ -110,15 +110,15 @@ def test_outputs_written_and_read_back(sweep):
 
 
 def test_arguments_are_checked(tmp_path):
-    with pytest.raises(TypeError):
+    with pytest.raises(TypeError, match="levels must be a sequence of ints"):
         run_transparency_sweep(None, levels=8, progress=False)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"levels\[\.\.\.\] must be >= 8, got 4"):
         run_transparency_sweep(None, levels=(4,), progress=False)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="plane_levels must hold at least one level"):
         run_transparency_sweep(None, plane_levels=(), progress=False)
-    with pytest.raises(TypeError):
+    with pytest.raises(TypeError, match="progress must be a bool"):
         run_transparency_sweep(None, levels=(8,), progress="yes")
     afile = tmp_path / "file"
     afile.write_text("")
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="out_dir must be a directory"):
         run_transparency_sweep(afile, levels=(8,), progress=False)

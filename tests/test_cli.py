@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import csv
 import json
 
+import numpy as np
 import pyvista as pv
 
 from shadekit.cli import main
@@ -66,9 +68,21 @@ def test_bad_size_is_a_one_line_error(tmp_path):
 
 
 def test_hexcone_command_writes_the_figure(tmp_path):
+    import matplotlib.image
+
     out = tmp_path / "hexcone.png"
     assert main(["hexcone", "--out", str(out)]) == 0
-    assert out.stat().st_size > 20_000
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    image = matplotlib.image.imread(out)[..., :3]
+    assert image.shape[0] > 200 and image.shape[1] > image.shape[0]  # two solids side by side
+    # The solids are coloured: hues all around the wheel, not a blank or grey canvas.
+    from shadekit.colors import rgb_to_hsv
+
+    hsv = rgb_to_hsv(image.reshape(-1, 3).astype(np.float64))
+    saturated = hsv[:, 1] > 0.5
+    assert saturated.mean() > 0.05
+    hues = np.histogram(hsv[saturated, 0], bins=6, range=(0, 360))[0]
+    assert (hues > 0.01 * saturated.sum()).all()  # every sextant of the hexcone shows
 
 
 def test_bench_accuracy_command_writes_csv_json_and_figure(tmp_path, capsys):
@@ -77,10 +91,33 @@ def test_bench_accuracy_command_writes_csv_json_and_figure(tmp_path, capsys):
                  "--repeats", "1", "--no-progress"]) == 0
     assert {p.name for p in out.iterdir()} >= {"accuracy.csv", "accuracy.json", "accuracy_vs_time.png"}
     assert "phong" in capsys.readouterr().out
+    record = json.loads((out / "accuracy.json").read_text())
+    assert record["scene"]["size"] == [64, 48] and record["repeats"] == 1
+    runs = record["runs"]
+    assert {(run["model"], run["n_lat"]) for run in runs} == {(m, n) for m in ("flat", "gouraud", "phong")
+                                                              for n in (6, 12)}
+    for run in runs:
+        assert run["n_lon"] == 2 * run["n_lat"]  # --levels counts latitude bands; twice that around
+        assert run["triangles"] == 2 * run["n_lon"] * (run["n_lat"] - 1)
+        assert run["pixels_compared"] > 500 and 0 < run["rms"] <= run["max"] and run["time_s"] > 0
+    with open(out / "accuracy.csv", newline="") as handle:
+        assert len(list(csv.DictReader(handle))) == len(runs)
+    rms = {(run["model"], run["n_lat"]): run["rms"] for run in runs}
+    assert rms[("phong", 12)] < rms[("gouraud", 12)] < rms[("flat", 12)]  # the sweep's point, at 12 bands
 
 
 def test_bench_transparency_command(tmp_path):
     out = tmp_path / "transparency"
     assert main(["bench", "transparency", "--out", str(out), "--levels", "8", "16", "--size", "64", "64",
                  "--repeats", "1", "--no-progress"]) == 0
-    assert any(p.suffix == ".csv" for p in out.iterdir()) and any(p.suffix == ".png" for p in out.iterdir())
+    assert {p.name for p in out.iterdir()} >= {"transparency.csv", "transparency.json", "transparency_cost.png"}
+    record = json.loads((out / "transparency.json").read_text())
+    assert record["size"] == [64, 64] and record["repeats"] == 1
+    sphere_runs = [run for run in record["runs"] if run["scene"] == "glass_sphere"]
+    assert {run["level"] for run in sphere_runs} == {8, 16}
+    assert {run["method"] for run in sphere_runs} >= {"ordered", "painter"}
+    for run in record["runs"]:
+        assert run["pixels_compared"] > 100 and run["rms_levels"] >= 0 and run["time_s"] > 0
+    with open(out / "transparency.csv", newline="") as handle:
+        assert len(list(csv.DictReader(handle))) == len(record["runs"])
+    assert (out / "transparency_cost.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -70,7 +70,7 @@ def test_shared_edges_are_watertight_on_pixel_centres():
 def test_fragments_are_frozen_and_consistent():
     fragments = rasterize(default_scene((80, 60)))
     assert isinstance(fragments, Fragments)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="read-only"):
         fragments.face_id[0, 0] = 3
     covered = fragments.coverage
     assert np.array_equal(covered, fragments.face_id >= 0)
