@@ -4,6 +4,7 @@ expected and what came."""
 from __future__ import annotations
 
 import numbers
+from dataclasses import fields
 
 import numpy as np
 
@@ -55,10 +56,21 @@ def as_choice(value, name: str, choices: tuple[str, ...]) -> str:
 
 
 def as_points(value, name: str) -> np.ndarray:
-    """An array of shape (..., 3) of finite float64."""
-    array = np.asarray(value, dtype=np.float64)
-    if array.ndim == 0 or array.shape[-1] != 3:
-        raise ValueError(f"{name} must have shape (..., 3), got shape {array.shape}")
-    if not np.all(np.isfinite(array)):
-        raise ValueError(f"{name} must be finite; it has {int(np.sum(~np.isfinite(array)))} NaN or inf values")
-    return array
+    """``value`` as a C-contiguous (n, 3) float64 array of finite xyz rows, or raise naming ``name``."""
+    try:
+        array = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be an array of xyz coordinates, got {type(value).__name__}") from None
+    if array.ndim != 2 or array.shape[1] != 3:
+        raise ValueError(f"{name} must have shape (n, 3), got shape {array.shape}")
+    if not np.isfinite(array).all():
+        raise ValueError(f"{name} must be finite; row {int(np.argmax(~np.isfinite(array).all(axis=1)))} is not")
+    return np.ascontiguousarray(array)
+
+
+def freeze(record) -> None:
+    """Make every numpy array field of the dataclass instance ``record`` read-only (in place)."""
+    for f in fields(record):
+        value = getattr(record, f.name)
+        if isinstance(value, np.ndarray):
+            value.flags.writeable = False

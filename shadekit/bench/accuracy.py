@@ -47,6 +47,7 @@ from pathlib import Path
 import numpy as np
 import pyvista as pv
 
+from shadekit.geometry.camera import pixel_ray_ends
 from shadekit.lighting import illuminate, view_vectors
 from shadekit.scene import Camera, Material, PointLight, Scene, Surface
 from shadekit.shading.fragment import MODELS, render
@@ -300,7 +301,8 @@ def pixel_rays(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     Pixel ``(row, col)`` has its centre at window ``x = col + 1/2``, ``y = row + 1/2``
     from the top (OpenGL's half-integer centres), i.e. NDC
     ``(2x / W - 1, 1 - 2y / H)``; the NDC point on the near plane is taken back to
-    world coordinates with the inverse of ``projection @ view`` (float64).
+    world coordinates with the inverse of ``projection @ view`` (float64), by
+    :func:`shadekit.geometry.camera.pixel_ray_ends`.
 
     Returns
     -------
@@ -318,17 +320,9 @@ def pixel_rays(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     >>> directions[1, 1].round(12).tolist()  # the centre pixel looks along the view direction
     [0.0, 0.0, -1.0]
     """
-    width, height = scene.size
     camera = scene.camera
-    near, far = scene.clipping_range()
-    matrix = camera.projection_matrix(scene.aspect, (near, far)) @ camera.view_matrix()
-    inverse = np.linalg.inv(matrix)
-    rows, cols = np.indices((height, width), dtype=float)
-    ndc_x = 2.0 * (cols + 0.5) / width - 1.0
-    ndc_y = 1.0 - 2.0 * (rows + 0.5) / height
-    ndc = np.stack([ndc_x, ndc_y, -np.ones_like(ndc_x), np.ones_like(ndc_x)], axis=-1)
-    world = ndc @ inverse.T
-    on_near = world[..., :3] / world[..., 3:]
+    on_near, _ = pixel_ray_ends(camera.view_matrix(), camera.projection_matrix(scene.aspect, scene.clipping_range()),
+                                scene.size)
     if camera.parallel:
         directions = np.broadcast_to(np.asarray(camera.direction), on_near.shape).copy()
         return on_near, directions

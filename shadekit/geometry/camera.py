@@ -154,3 +154,44 @@ def world_to_screen(points, view: np.ndarray, projection: np.ndarray, size: tupl
     x = (ndc[..., 0] + 1) * width / 2
     y_from_top = height - (ndc[..., 1] + 1) * height / 2
     return np.stack([x, y_from_top, ndc[..., 2], w], axis=-1)
+
+
+def pixel_ray_ends(view: np.ndarray, projection: np.ndarray, size: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+    """Where the ray through each pixel centre meets the near and the far plane (world frame).
+
+    The one pixel-ray builder (refraction, shadow masks and the accuracy references use
+    it). Pixel ``(row, col)`` has its centre at window ``x = col + 1/2``, ``y = row + 1/2``
+    from the top (OpenGL's half-integer centres), i.e. NDC ``(2x / W - 1, 1 - 2y / H)``;
+    the NDC points at z = -1 and z = 1 are taken back to world coordinates with the
+    inverse of ``projection @ view`` (float64).
+
+    Parameters
+    ----------
+    view, projection : numpy.ndarray, shape (4, 4)
+        World -> view and view -> clip matrices (:func:`view_matrix`, :func:`projection_matrix`).
+    size : (W, H)
+        Image size in pixels.
+
+    Returns
+    -------
+    near, far : numpy.ndarray, shape (H, W, 3)
+        Row 0 is the top of the picture. A perspective ray runs from the eye through
+        both; a parallel one is ``far - near``, the view direction times the depth range.
+
+    Examples
+    --------
+    >>> v = view_matrix((0, 0, 5), (0, 0, 0), (0, 1, 0))
+    >>> near, far = pixel_ray_ends(v, projection_matrix(30.0, 1.0, 1.0, 10.0), (3, 3))
+    >>> near[1, 1].round(12).tolist(), far[1, 1].round(12).tolist()  # the centre pixel: the view axis
+    ([0.0, 0.0, 4.0], [0.0, 0.0, -5.0])
+    """
+    width, height = size
+    inverse = np.linalg.inv(np.asarray(projection, dtype=float) @ np.asarray(view, dtype=float))
+    rows, cols = np.indices((height, width), dtype=float)
+    x = 2.0 * (cols + 0.5) / width - 1.0
+    y = 1.0 - 2.0 * (rows + 0.5) / height  # row 0 is the top of the picture
+    ends = []
+    for z in (-1.0, 1.0):
+        world = np.stack([x, y, np.full_like(x, z), np.ones_like(x)], axis=-1) @ inverse.T
+        ends.append(world[..., :3] / world[..., 3:])
+    return ends[0], ends[1]

@@ -41,6 +41,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from shadekit.geometry.camera import pixel_ray_ends
 from shadekit.scene import PointLight, Scene
 from shadekit.shadows.rays import BVH, any_hit, closest_hit, count_hits, crossing_sum, ray_offset, scene_bvh, \
     shadow_rays
@@ -190,19 +191,10 @@ class VisibleSurface:
 
 
 def _view_rays(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
-    width, height = scene.size
-    view = scene.camera.view_matrix()
-    projection = scene.camera.projection_matrix(scene.aspect, scene.clipping_range())
-    inverse = np.linalg.inv(projection @ view)
-    column, row = np.meshgrid(np.arange(width) + 0.5, np.arange(height) + 0.5)
-    x = 2 * column / width - 1
-    y = 1 - 2 * row / height
-    ends = []
-    for z in (-1.0, 1.0):
-        ndc = np.stack([x, y, np.full_like(x, z), np.ones_like(x)], axis=-1)
-        world = ndc @ inverse.T
-        ends.append(world[..., :3] / world[..., 3:])
-    return ends[0], ends[1] - ends[0]
+    camera = scene.camera
+    near, far = pixel_ray_ends(camera.view_matrix(), camera.projection_matrix(scene.aspect, scene.clipping_range()),
+                               scene.size)
+    return near, far - near
 
 
 def visible_surface(scene: Scene, *, bvh: BVH | None = None) -> VisibleSurface:

@@ -33,12 +33,13 @@ cache is keyed on this file).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 from numba import prange
 
 from shadekit._jit import kernel
+from shadekit._validate import as_points, freeze
 
 __all__ = [
     "BVH", "RayHits", "build_bvh", "scene_bvh", "closest_hit", "any_hit", "count_hits", "crossing_sum",
@@ -60,13 +61,9 @@ _FORCE_MEDIAN_DEPTH = 64
 _BLOCK = 64
 _EPS = np.finfo(np.float64).eps
 _GAMMA3 = 3 * _EPS / (1 - 3 * _EPS)
-
-
-def _freeze(record) -> None:
-    for f in fields(record):
-        value = getattr(record, f.name)
-        if isinstance(value, np.ndarray):
-            value.flags.writeable = False
+#: Placeholders for the outputs (and weights) a query of the other kind does not use.
+_NO_WEIGHTS, _NO_SUM, _NO_SLOT = np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64)
+_NO_T, _NO_BARY = np.zeros(0), np.zeros((0, 3))
 
 
 # --------------------------------------------------------------------------- kernels
@@ -310,72 +307,16 @@ def _build(tri_min, tri_max, cent, leaf_size):
 
 
 @kernel(parallel=True)
-def _closest_kernel(origins, directions, t_min, t_max, node_min, node_max, node_start, node_count, verts,
-                    out_t, out_slot, out_bary):
-    n = origins.shape[0]
-    n_blocks = (n + _BLOCK - 1) // _BLOCK
-    for block in prange(n_blocks):
-        stack = np.empty(_STACK, np.int64)
-        inv = np.empty(3)
-        for r in range(block * _BLOCK, min(n, (block + 1) * _BLOCK)):
-            o = origins[r]
-            d = directions[r]
-            for a in range(3):
-                inv[a] = 1.0 / d[a] if d[a] != 0.0 else 0.0
-            kx, ky, kz, sx, sy, sz = _ray_frame(d[0], d[1], d[2])
-            lo = t_min[r]
-            best = t_max[r]
-            best_slot = -1
-            b0 = b1 = b2 = 0.0
-            sp = 0
-            if _box_entry(o, d, inv, node_min, node_max, 0, lo, best) < np.inf:
-                stack[0] = 0
-                sp = 1
-            while sp > 0:
-                sp -= 1
-                node = stack[sp]
-                if _box_entry(o, d, inv, node_min, node_max, node, lo, best) == np.inf:
-                    continue
-                count = node_count[node]
-                if count > 0:
-                    first = node_start[node]
-                    for s in range(first, first + count):
-                        hit, t, c0, c1, c2, facing = _intersect(verts, s, o, kx, ky, kz, sx, sy, sz)
-                        if hit and t > lo and t < best:
-                            best = t
-                            best_slot = s
-                            b0, b1, b2 = c0, c1, c2
-                else:
-                    left = node_start[node]
-                    t_left = _box_entry(o, d, inv, node_min, node_max, left, lo, best)
-                    t_right = _box_entry(o, d, inv, node_min, node_max, left + 1, lo, best)
-                    # Push the farther child first so the nearer one is searched first.
-                    if t_left <= t_right:
-                        if t_right < np.inf:
-                            stack[sp] = left + 1
-                            sp += 1
-                        if t_left < np.inf:
-                            stack[sp] = left
-                            sp += 1
-                    else:
-                        if t_left < np.inf:
-                            stack[sp] = left
-                            sp += 1
-                        if t_right < np.inf:
-                            stack[sp] = left + 1
-                            sp += 1
-            out_slot[r] = best_slot
-            if best_slot >= 0:
-                out_t[r] = best
-                out_bary[r, 0] = b0
-                out_bary[r, 1] = b1
-                out_bary[r, 2] = b2
+def _traverse(closest, origins, directions, t_min, t_max, node_min, node_max, node_start, node_count, verts,
+              weights, signed, stop_at_first, out_t, out_slot, out_bary, out_sum):
+    """The one BVH traversal, for both kinds of query.
 
-
-@kernel(parallel=True)
-def _sum_kernel(origins, directions, t_min, t_max, node_min, node_max, node_start, node_count, verts,
-                weights, signed, stop_at_first, out):
-    """Sum over every hit in (t_min, t_max) of weight (times the facing sign if ``signed``)."""
+    ``closest``: the nearest hit in (t_min, t_max): the interval shrinks to it as hits are
+    found and the nearer child is searched first; writes ``out_t``, ``out_slot`` (-1: no
+    hit) and ``out_bary``. Otherwise: the sum over every hit in (t_min, t_max) of its
+    slot's weight (times the facing sign if ``signed``; only the first hit if
+    ``stop_at_first``) into ``out_sum``.
+    """
     n = origins.shape[0]
     n_blocks = (n + _BLOCK - 1) // _BLOCK
     for block in prange(n_blocks):
@@ -389,6 +330,8 @@ def _sum_kernel(origins, directions, t_min, t_max, node_min, node_max, node_star
             kx, ky, kz, sx, sy, sz = _ray_frame(d[0], d[1], d[2])
             lo = t_min[r]
             hi = t_max[r]
+            best_slot = -1
+            b0 = b1 = b2 = 0.0
             total = 0
             stack[0] = 0
             sp = 1
@@ -404,16 +347,43 @@ def _sum_kernel(origins, directions, t_min, t_max, node_min, node_max, node_star
                     for s in range(first, first + count):
                         hit, t, c0, c1, c2, facing = _intersect(verts, s, o, kx, ky, kz, sx, sy, sz)
                         if hit and t > lo and t < hi:
-                            total += weights[s] * facing if signed else weights[s]
-                            if stop_at_first:
-                                done = True
-                                break
+                            if closest:
+                                hi = t
+                                best_slot = s
+                                b0, b1, b2 = c0, c1, c2
+                            else:
+                                total += weights[s] * facing if signed else weights[s]
+                                if stop_at_first:
+                                    done = True
+                                    break
                 else:
                     left = node_start[node]
-                    stack[sp] = left + 1
-                    stack[sp + 1] = left
-                    sp += 2
-            out[r] = total
+                    if closest:
+                        t_left = _box_entry(o, d, inv, node_min, node_max, left, lo, hi)
+                        t_right = _box_entry(o, d, inv, node_min, node_max, left + 1, lo, hi)
+                        # Push the farther child first so the nearer one is searched first;
+                        # a child the ray misses is not pushed.
+                        near, far, t_near, t_far = (left, left + 1, t_left, t_right) if t_left <= t_right \
+                            else (left + 1, left, t_right, t_left)
+                        if t_far < np.inf:
+                            stack[sp] = far
+                            sp += 1
+                        if t_near < np.inf:
+                            stack[sp] = near
+                            sp += 1
+                    else:
+                        stack[sp] = left + 1
+                        stack[sp + 1] = left
+                        sp += 2
+            if closest:
+                out_slot[r] = best_slot
+                if best_slot >= 0:
+                    out_t[r] = hi
+                    out_bary[r, 0] = b0
+                    out_bary[r, 1] = b1
+                    out_bary[r, 2] = b2
+            else:
+                out_sum[r] = total
 
 
 # --------------------------------------------------------------------------- Python API
@@ -462,7 +432,7 @@ class BVH:
     slot_vertices: np.ndarray
 
     def __post_init__(self):
-        _freeze(self)
+        freeze(self)
 
     @property
     def n_triangles(self) -> int:
@@ -528,18 +498,6 @@ class RayHits:
         return np.asarray(origins, float) + t[:, None] * np.asarray(directions, float)
 
 
-def _as_points(value, name: str) -> np.ndarray:
-    try:
-        array = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise TypeError(f"{name} must be an array of xyz coordinates, got {type(value).__name__}") from None
-    if array.ndim != 2 or array.shape[1] != 3:
-        raise ValueError(f"{name} must have shape (n, 3), got shape {array.shape}")
-    if not np.isfinite(array).all():
-        raise ValueError(f"{name} must be finite; row {int(np.argmax(~np.isfinite(array).all(axis=1)))} is not")
-    return np.ascontiguousarray(array)
-
-
 def build_bvh(points, triangles, *, face_offsets=None) -> BVH:
     """Build a BVH (binned SAH) over triangles.
 
@@ -564,7 +522,7 @@ def build_bvh(points, triangles, *, face_offsets=None) -> BVH:
     >>> bvh.n_triangles, bool(bvh.scale > 1.7)
     (12, True)
     """
-    points = _as_points(points, "points")
+    points = as_points(points, "points")
     try:
         triangles = np.asarray(triangles)
     except (TypeError, ValueError):
@@ -634,8 +592,8 @@ def scene_bvh(scene) -> BVH:
 def _rays(bvh, origins, directions, t_min, t_max):
     if not isinstance(bvh, BVH):
         raise TypeError(f"bvh must be a BVH (from build_bvh or scene_bvh), got {type(bvh).__name__}")
-    origins = _as_points(origins, "origins")
-    directions = _as_points(directions, "directions")
+    origins = as_points(origins, "origins")
+    directions = as_points(directions, "directions")
     if directions.shape != origins.shape:
         raise ValueError(f"directions must have the shape of origins {origins.shape}, got {directions.shape}")
     zero = ~directions.any(axis=1)
@@ -681,8 +639,8 @@ def closest_hit(bvh: BVH, origins, directions, *, t_min=0.0, t_max=np.inf) -> Ra
     slot = np.full(n, -1, np.int64)
     bary = np.zeros((n, 3))
     if n:
-        _closest_kernel(origins, directions, lo, hi, bvh.node_min, bvh.node_max, bvh.node_start, bvh.node_count,
-                        bvh.slot_vertices, t, slot, bary)
+        _traverse(True, origins, directions, lo, hi, bvh.node_min, bvh.node_max, bvh.node_start, bvh.node_count,
+                  bvh.slot_vertices, _NO_WEIGHTS, False, False, t, slot, bary, _NO_SUM)
     hit = slot >= 0
     triangle = np.where(hit, bvh.order[np.maximum(slot, 0)], -1)
     return RayHits(hit, t, triangle, bary)
@@ -692,8 +650,8 @@ def _sum(bvh, origins, directions, t_min, t_max, weights, signed, stop):
     origins, directions, lo, hi = _rays(bvh, origins, directions, t_min, t_max)
     out = np.zeros(len(origins), np.int64)
     if len(origins):
-        _sum_kernel(origins, directions, lo, hi, bvh.node_min, bvh.node_max, bvh.node_start, bvh.node_count,
-                    bvh.slot_vertices, weights, signed, stop, out)
+        _traverse(False, origins, directions, lo, hi, bvh.node_min, bvh.node_max, bvh.node_start, bvh.node_count,
+                  bvh.slot_vertices, weights, signed, stop, _NO_T, _NO_SLOT, _NO_BARY, out)
     return out
 
 
@@ -811,7 +769,7 @@ def ray_offset(points, scale: float) -> np.ndarray:
     >>> ray_offset([[0, 0, 0], [1e6, 0, 0]], 1.0).round(12).tolist()
     [1e-09, 2.28374e-07]
     """
-    points = _as_points(points, "points")
+    points = as_points(points, "points")
     if not (np.isfinite(scale) and scale > 0):
         raise ValueError(f"scale must be a positive finite size, got {scale!r}")
     return OFFSET_SCALE * scale + OFFSET_MAGNITUDE * np.abs(points).max(axis=1)
@@ -850,8 +808,8 @@ def shadow_rays(points, normals, light, scale: float) -> tuple[np.ndarray, np.nd
     """
     from shadekit.scene import DirectionalLight, PointLight
 
-    points = _as_points(points, "points")
-    normals = _as_points(normals, "normals")
+    points = as_points(points, "points")
+    normals = as_points(normals, "normals")
     if normals.shape != points.shape:
         raise ValueError(f"normals must have the shape of points {points.shape}, got {normals.shape}")
     delta = ray_offset(points, scale)

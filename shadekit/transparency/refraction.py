@@ -47,11 +47,12 @@ angle (900 to 4164 total reflections) and 120 to 492 paths reach a cap of 8.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 
-from shadekit._validate import as_choice
+from shadekit._validate import as_choice, freeze
+from shadekit.geometry.camera import pixel_ray_ends
 from shadekit.lighting import illuminate
 from shadekit.plan import plan as make_plan
 from shadekit.scene import Scene
@@ -63,13 +64,6 @@ __all__ = ["refract", "reflect", "primary_rays", "TracedRays", "TracedImage", "t
 
 #: Default cap on the number of surface hits along one path.
 MAX_DEPTH = 8
-
-
-def _freeze(record) -> None:
-    for f in fields(record):
-        value = getattr(record, f.name)
-        if isinstance(value, np.ndarray):
-            value.flags.writeable = False
 
 
 def _unit_rows(value, name: str) -> np.ndarray:
@@ -174,18 +168,10 @@ def primary_rays(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     """
     if not isinstance(scene, Scene):
         raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
-    width, height = scene.size
     camera = scene.camera
-    matrix = camera.projection_matrix(scene.aspect, scene.clipping_range()) @ camera.view_matrix()
-    inverse = np.linalg.inv(matrix)
-    columns, rows = np.meshgrid(np.arange(width), np.arange(height))
-    x = (columns.ravel() + 0.5) / width * 2.0 - 1.0
-    y = 1.0 - (rows.ravel() + 0.5) / height * 2.0  # row 0 is the top of the picture
-    ends = []
-    for z in (-1.0, 1.0):
-        clip = np.stack([x, y, np.full_like(x, z), np.ones_like(x)], axis=1) @ inverse.T
-        ends.append(clip[:, :3] / clip[:, 3:])
-    near, far = ends
+    near, far = pixel_ray_ends(camera.view_matrix(), camera.projection_matrix(scene.aspect, scene.clipping_range()),
+                               scene.size)
+    near, far = near.reshape(-1, 3), far.reshape(-1, 3)  # rows in image order
     directions = far - near
     return near, directions / np.linalg.norm(directions, axis=1, keepdims=True)
 
@@ -218,7 +204,7 @@ class TracedRays:
     first_t: np.ndarray
 
     def __post_init__(self):
-        _freeze(self)
+        freeze(self)
 
 
 def _hit_geometry(scene, bvh, triangle, barycentric, model):
@@ -391,7 +377,7 @@ class TracedImage:
     refraction: bool
 
     def __post_init__(self):
-        _freeze(self)
+        freeze(self)
 
     def to_uint8(self) -> np.ndarray:
         """(H, W, 3) uint8, rounded to nearest and saturated, as OpenGL writes colours."""
