@@ -1,22 +1,31 @@
-"""Benchmark: shadekit's per-fragment Phong against VTK's render + screenshot, in one process.
+"""Benchmark: what each shading model costs, beside VTK on the same machine, in one process.
 
-Times, at 1024 x 1024 and for spheres of about 20 k, 200 k and 1 M triangles:
+Times at 1024 x 1024 for spheres of about 20 k, 200 k and 1 M triangles (given normals,
+one attenuated point light with a highlight), in two footprints: the object covering
+about a quarter of the frame (``quarter``) and filling it (``filled``, the case a user
+meets when the object is framed):
 
-- ``render(scene, "phong")`` (rasterize + per-fragment lighting), and its two stages;
-- ``vtk_render(scene, "phong")``: VTK off-screen (EGL, Mesa llvmpipe here) building
-  the pipeline, rendering and reading the screenshot back, as shadekit's reference does;
+- ``render(scene, model)`` for flat, Gouraud and Phong (rasterize + the shade pass), and
+  the two stages apart;
+- VTK re-rendering resident geometry (actors built and drawn once, then ``Render()``
+  and the pixels read back, timed), and VTK's whole ``vtk_render`` (pipeline built,
+  rendered, screenshot), as shadekit's reference does;
+- relighting: the light moved, ``shade_fragments`` on the existing fragments against
+  VTK re-rendering after moving its light;
+- preparation: ``Scene(...)`` of the same meshes without normals against
+  ``vtkPolyDataNormals`` with consistency and splitting;
+- the first render in a fresh process with an empty numba cache, and with a warm one;
+- with ``--big``: 10 M triangles, Scene + first Phong render, and the peak resident
+  memory, in a fresh process.
 
-and the per-vertex illumination of 1 M vertices: the compiled kernel against
-``shadekit.lighting.illuminate`` (numpy) and a plain numpy transcription of the formula.
-It also measures the numba compile time of a first call (fresh cache directory) and
-the load time from the on-disk cache, each in a fresh process.
-
-Run: ``python benchmarks/bench_raster.py [--repeat 5] [--quick]``. Prints medians and ratios.
+Run: ``python benchmarks/bench_raster.py [--repeat 5] [--quick] [--big] [--json FILE]``.
+Prints medians and ratios (the machine is shared and noisy: quote the ratios).
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import platform
 import statistics
@@ -25,37 +34,59 @@ import sys
 import tempfile
 import time
 
-import numpy as np
 import numba
+import numpy as np
 import pyvista as pv
+import vtk
+from vtkmodules.util.numpy_support import vtk_to_numpy
 
-from shadekit.lighting import illuminate
-from shadekit.raster import rasterize
-from shadekit.shading.kernels import illuminate_samples, pack_lights, pack_material
-from shadekit.scene import Material, PointLight
-from shadekit.scenes import mesh_scene
-from shadekit.shading.fragment import render, shade_fragments
-from shadekit.vtkref import vtk_render
+from shadekit import Camera, Material, PointLight, Scene, Surface, rasterize, render, shade_fragments
+from shadekit.vtkref import scene_plotter, surface_actor, vtk_light, vtk_render
 
 SIZE = (1024, 1024)
 #: (theta, phi) resolutions of pv.Sphere giving about 20 k, 200 k and 1 M triangles.
 SPHERES = {"20k": (101, 101), "200k": (317, 317), "1M": (708, 708)}
+#: Camera distance over the sphere's radius: the silhouette covers about a quarter of
+#: the 1024^2 frame, or overfills it (every pixel covered).
+FOOTPRINTS = {"quarter": 1.8, "filled": 0.68}
+MODELS = ("flat", "gouraud", "phong")
 
 FIRST_CALL = """
 import time, sys
 t0 = time.perf_counter()
+import shadekit
 from shadekit.scenes import default_scene
-from shadekit.shading.fragment import render
 t1 = time.perf_counter()
-render(default_scene((64, 48)), "phong")
-render(default_scene((64, 48)), "gouraud", scanline=True)
+scene = default_scene((64, 48))
+shadekit.render(scene, "phong")
 t2 = time.perf_counter()
-print(f"{t1 - t0:.3f} {t2 - t1:.3f}")
+shadekit.render(scene, "flat"); shadekit.render(scene, "gouraud")
+t3 = time.perf_counter()
+print(f"{t1 - t0:.3f} {t2 - t1:.3f} {t3 - t2:.3f}")
+"""
+
+BIG = """
+import resource, time, sys
+import pyvista as pv
+import shadekit
+sys.path.insert(0, {here!r})
+from bench_raster import sphere_scene
+mesh = pv.Sphere(theta_resolution=2237, phi_resolution=2237)
+before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+start = time.perf_counter()
+scene = sphere_scene(mesh, "filled")
+prepared = time.perf_counter()
+frame = shadekit.render(scene, "phong")
+done = time.perf_counter()
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+print(f"{{scene.surfaces[0].prepared.triangles.shape[0]}} {{prepared - start:.2f}} {{done - prepared:.2f}} "
+      f"{{before:.0f}} {{peak:.0f}} {{mesh.points.nbytes + mesh.faces.nbytes}}")
 """
 
 
 def median_time(function, repeat: int) -> float:
-    function()  # warm-up: compilation, caches, GL context
+    """Median wall time of ``repeat`` calls after one warm-up call."""
+    function()
     times = []
     for _ in range(repeat):
         start = time.perf_counter()
@@ -64,91 +95,146 @@ def median_time(function, repeat: int) -> float:
     return statistics.median(times)
 
 
-def first_call_times() -> tuple[float, float, float]:
-    """(import, cold first render incl. compile, cached first render) seconds, fresh processes."""
+def sphere_scene(mesh: pv.PolyData, footprint: str, *, light_position=(1.0, 1.2, 2.0)) -> Scene:
+    """The benchmark scene: a unit-diameter sphere seen head on, one attenuated point light, a highlight."""
+    distance = FOOTPRINTS[footprint] * 0.5 / np.sin(np.radians(15))
+    camera = Camera(position=(0.0, 0.0, distance), focal_point=(0, 0, 0), view_up=(0, 1, 0), view_angle=30)
+    material = Material(color=(0.9, 0.75, 0.55), ka=0.1, kd=0.65, ks=0.3, shininess=25)
+    light = PointLight(position=light_position, attenuation=(0.5, 0.2, 0.0), clamp=False)
+    return Scene([Surface(mesh, material)], [light], camera, size=SIZE)
+
+
+class ResidentVTK:
+    """VTK with the scene's actors built and drawn once: ``frame()`` re-renders and reads the pixels back."""
+
+    def __init__(self, scene: Scene, interpolation: str = "phong"):
+        self.plotter = scene_plotter(scene)
+        for surface in scene.surfaces:
+            self.plotter.renderer.AddActor(surface_actor(surface, scene.ambient, interpolation))
+        self.lights = [vtk_light(light) for light in scene.lights]
+        for light in self.lights:
+            self.plotter.renderer.AddLight(light)
+        self.window = self.plotter.render_window
+        self.width, self.height = scene.size
+        self.pixels = vtk.vtkUnsignedCharArray()
+        self.frame()
+
+    def frame(self) -> np.ndarray:
+        self.window.Render()
+        self.window.GetPixelData(0, 0, self.width - 1, self.height - 1, 0, self.pixels, 0)
+        return vtk_to_numpy(self.pixels)
+
+    def close(self) -> None:
+        self.plotter.close()
+
+
+def first_call_times() -> tuple[float, float, float, float]:
+    """(import, cold Phong render, cold flat + Gouraud, cached Phong render) seconds, fresh processes."""
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
         cold = subprocess.run([sys.executable, "-c", FIRST_CALL], env=env, capture_output=True, text=True, check=True)
         warm = subprocess.run([sys.executable, "-c", FIRST_CALL], env=env, capture_output=True, text=True, check=True)
-    imported, compiled = (float(x) for x in cold.stdout.split())
-    _, loaded = (float(x) for x in warm.stdout.split())
-    return imported, compiled, loaded
+    imported, phong, others = (float(x) for x in cold.stdout.split())
+    _, loaded, _ = (float(x) for x in warm.stdout.split())
+    return imported, phong, others, loaded
 
 
-def numpy_formula(points, normals, eye, light_position, radiance, coefficients, ka_ia, kd, ks, shininess):
-    """The local model for one point light in plain numpy, no guards (the textbook transcription)."""
-    to_light = light_position - points
-    distance = np.linalg.norm(to_light, axis=1)
-    L = to_light / distance[:, None]
-    V = eye - points
-    V /= np.linalg.norm(V, axis=1)[:, None]
-    n_dot_l = np.einsum("ij,ij->i", normals, L)
-    R = 2 * normals * n_dot_l[:, None] - L
-    r_dot_v = np.clip(np.einsum("ij,ij->i", R, V), 0, 1)
-    fat = 1 / (coefficients[0] + coefficients[1] * distance + coefficients[2] * distance**2)
-    lit = n_dot_l > 0
-    diffuse = (fat * np.maximum(n_dot_l, 0))[:, None] * (radiance * kd)
-    specular = (fat * np.where(lit, r_dot_v**shininess, 0))[:, None] * (radiance * ks)
-    return ka_ia + diffuse + specular
+def preparation_times(mesh: pv.PolyData, repeat: int) -> tuple[float, float]:
+    """(shadekit Scene(...) building its prepared mesh, vtkPolyDataNormals consistency + splitting) seconds."""
+    bare = pv.PolyData(mesh.points.copy(), faces=mesh.faces.copy())  # no normals: both compute them
+
+    def shadekit_prepare():
+        sphere_scene(bare, "filled").surfaces[0].prepared  # noqa: B018
+
+    def vtk_prepare():
+        normals = vtk.vtkPolyDataNormals()
+        normals.SetInputData(bare)
+        normals.ConsistencyOn()
+        normals.SplittingOn()
+        normals.Update()
+
+    return median_time(shadekit_prepare, repeat), median_time(vtk_prepare, repeat)
 
 
-def bench_vertices(repeat: int) -> dict:
-    n = 1_000_000
-    rng = np.random.default_rng(0)
-    points = rng.normal(size=(n, 3))
-    normals = rng.normal(size=(n, 3))
-    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-    light = PointLight((2.0, 3.0, 4.0), attenuation=(1, 0.05, 0.01), clamp=False)
-    material = Material(color=(0.9, 0.6, 0.3), ka=0.1, kd=0.6, ks=0.3, shininess=30)
-    eye = np.array([0.0, -6.0, 3.0])
-    ambient = (1.0, 1.0, 1.0)
-    V = eye - points
-    V /= np.linalg.norm(V, axis=1, keepdims=True)
-    lights, packed = pack_lights([light]), pack_material(material, ambient, None)
-    compiled = median_time(lambda: illuminate_samples(points, normals, eye, True, *lights, *packed), repeat)
-    guarded = median_time(lambda: illuminate(points, normals, V, [light], material, ambient), repeat)
-    plain = median_time(lambda: numpy_formula(points, normals, eye, np.array(light.position), np.array(light.radiance),
-                                              light.attenuation, np.multiply(ambient, material.ka_rgb),
-                                              np.array(material.kd_rgb), np.array(material.ks_rgb),
-                                              material.shininess), repeat)
-    return {"compiled": compiled, "illuminate": guarded, "plain_numpy": plain}
+def big_run() -> dict:
+    here = os.path.dirname(os.path.abspath(__file__))
+    result = subprocess.run([sys.executable, "-c", BIG.format(here=here)], capture_output=True, text=True, check=True)
+    triangles, prepare, first, before, peak, mesh_bytes = result.stdout.split()
+    return {"triangles": int(triangles), "scene_s": float(prepare), "first_phong_s": float(first),
+            "rss_after_mesh_mb": float(before), "peak_rss_mb": float(peak), "mesh_mb": int(mesh_bytes) / 2**20}
 
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5)
-    parser.add_argument("--quick", action="store_true", help="only the 20k mesh, 3 repeats")
+    parser.add_argument("--quick", action="store_true", help="only the 20k mesh, 3 repeats, no cold start")
+    parser.add_argument("--big", action="store_true", help="also 10 M triangles in a fresh process")
+    parser.add_argument("--json", help="write the results here")
     args = parser.parse_args(argv)
     repeat = 3 if args.quick else args.repeat
-    print(f"machine: {platform.platform()}, {platform.processor() or platform.machine()}, "
-          f"{os.cpu_count()} CPUs, numba {numba.__version__} with {numba.get_num_threads()} threads, "
-          f"numpy {np.__version__}, VTK {pv.vtk_version_info}")
-    imported, compiled, loaded = first_call_times()
-    print(f"first call in a fresh process: import {imported:.2f} s; first render "
-          f"{compiled:.2f} s compiling (empty cache), {loaded:.2f} s loading the on-disk cache")
-    print(f"\nrender at {SIZE[0]} x {SIZE[1]}, median of {repeat}")
-    print(f"{'mesh':>6} {'triangles':>10} {'covered':>8} {'raster s':>9} {'shade s':>8} {'render s':>9} "
-          f"{'VTK s':>7} {'VTK/shadekit':>12}")
+    results = {"machine": f"{platform.platform()}, {os.cpu_count()} CPUs, numba {numba.__version__} "
+                          f"({numba.get_num_threads()} threads), numpy {np.__version__}, VTK {vtk.vtkVersion.GetVTKVersion()}",
+               "size": SIZE, "repeat": repeat, "rows": []}
+    print(results["machine"])
+    if not args.quick:
+        imported, phong, others, loaded = first_call_times()
+        results["first_call"] = {"import_s": imported, "cold_phong_s": phong, "cold_flat_gouraud_s": others,
+                                 "cached_phong_s": loaded}
+        print(f"first call, fresh process: import {imported:.2f} s; first Phong render {phong:.2f} s with an empty "
+              f"cache (then flat + Gouraud {others:.2f} s more), {loaded:.2f} s from the on-disk cache")
+    print(f"\nrender at {SIZE[0]} x {SIZE[1]}, median of {repeat} (s); ratios: shadekit / VTK re-render")
+    print(f"{'mesh':>5} {'footprint':>9} {'covered':>9} {'raster':>7} {'flat':>6} {'gouraud':>7} {'phong':>6} "
+          f"{'VTK re':>7} {'VTK all':>7} {'relight':>7} {'VTK relit':>9} | {'flat/G':>6} {'G/phong':>7} "
+          f"{'phong/VTK':>9} {'relight/VTK':>11}")
     for label, (theta, phi) in SPHERES.items():
         if args.quick and label != "20k":
             continue
-        sphere = pv.Sphere(theta_resolution=theta, phi_resolution=phi)
-        scene = mesh_scene(sphere, size=SIZE)
-        n_triangles = len(scene.surfaces[0].prepared.triangles)  # preparation happens here, untimed
-        fragments = rasterize(scene)
-        t_raster = median_time(lambda: rasterize(scene), repeat)
-        t_shade = median_time(lambda: shade_fragments(scene, fragments, "phong"), repeat)
-        t_render = median_time(lambda: render(scene, "phong"), repeat)
-        t_vtk = median_time(lambda: vtk_render(scene, "phong"), repeat)
-        print(f"{label:>6} {n_triangles:>10,} {int(fragments.coverage.sum()):>8,} {t_raster:>9.3f} {t_shade:>8.3f} "
-              f"{t_render:>9.3f} {t_vtk:>7.3f} {t_vtk / t_render:>12.2f}")
-    vertices = bench_vertices(repeat)
-    print(f"\nper-vertex illumination, 1 M vertices, one point light, median of {repeat}")
-    print(f"  compiled kernel            {vertices['compiled']:.3f} s")
-    print(f"  shadekit.illuminate numpy  {vertices['illuminate']:.3f} s   "
-          f"({vertices['illuminate'] / vertices['compiled']:.1f}x the kernel)")
-    print(f"  plain numpy formula        {vertices['plain_numpy']:.3f} s   "
-          f"({vertices['plain_numpy'] / vertices['compiled']:.1f}x the kernel)")
+        mesh = pv.Sphere(theta_resolution=theta, phi_resolution=phi)
+        for footprint in FOOTPRINTS:
+            scene = sphere_scene(mesh, footprint)
+            moved = sphere_scene(mesh, footprint, light_position=(-1.5, 0.5, 2.0))
+            moved = Scene(scene.surfaces, moved.lights, scene.camera, size=SIZE)  # same surfaces: relighting
+            fragments = rasterize(scene)
+            row = {"mesh": label, "triangles": len(scene.surfaces[0].prepared.triangles), "footprint": footprint,
+                   "covered": int(fragments.coverage.sum()), "raster_s": median_time(lambda: rasterize(scene), repeat)}
+            for model in MODELS:
+                row[f"shade_{model}_s"] = median_time(lambda: shade_fragments(scene, fragments, model), repeat)
+                row[f"render_{model}_s"] = median_time(lambda: render(scene, model), repeat)
+            resident = ResidentVTK(scene)
+            row["vtk_rerender_s"] = median_time(resident.frame, repeat)
+            positions = [(1.0, 1.2, 2.0), (-1.5, 0.5, 2.0)]
+
+            def vtk_relight():
+                positions.reverse()
+                resident.lights[0].SetPosition(*positions[0])
+                resident.frame()
+
+            row["vtk_relight_s"] = median_time(vtk_relight, repeat)
+            resident.close()
+            row["vtk_whole_s"] = median_time(lambda: vtk_render(scene, "phong"), repeat)
+            row["relight_phong_s"] = median_time(lambda: shade_fragments(moved, fragments, "phong"), repeat)
+            results["rows"].append(row)
+            print(f"{label:>5} {footprint:>9} {row['covered']:>9,} {row['raster_s']:>7.3f} "
+                  f"{row['render_flat_s']:>6.3f} {row['render_gouraud_s']:>7.3f} {row['render_phong_s']:>6.3f} "
+                  f"{row['vtk_rerender_s']:>7.3f} {row['vtk_whole_s']:>7.3f} {row['relight_phong_s']:>7.3f} "
+                  f"{row['vtk_relight_s']:>9.3f} | {row['render_flat_s'] / row['render_gouraud_s']:>6.2f} "
+                  f"{row['render_gouraud_s'] / row['render_phong_s']:>7.2f} "
+                  f"{row['render_phong_s'] / row['vtk_rerender_s']:>9.2f} "
+                  f"{row['relight_phong_s'] / row['vtk_relight_s']:>11.2f}")
+        if label == "1M" or (args.quick and label == "20k"):
+            ours, theirs = preparation_times(mesh, max(1, repeat // 2))
+            results["preparation"] = {"mesh": label, "shadekit_s": ours, "vtk_normals_s": theirs}
+            print(f"\npreparation of {label} triangles without normals: shadekit {ours:.3f} s, vtkPolyDataNormals "
+                  f"(consistency, splitting) {theirs:.3f} s: ratio {ours / theirs:.2f}")
+    if args.big:
+        big = big_run()
+        results["big"] = big
+        print(f"\n{big['triangles']:,} triangles (mesh {big['mesh_mb']:.0f} MB): Scene {big['scene_s']:.1f} s + first "
+              f"Phong render {big['first_phong_s']:.1f} s = {big['scene_s'] + big['first_phong_s']:.1f} s; peak "
+              f"resident {big['peak_rss_mb']:.0f} MB ({big['rss_after_mesh_mb']:.0f} MB after building the mesh)")
+    if args.json:
+        with open(args.json, "w") as handle:
+            json.dump(results, handle, indent=1)
 
 
 if __name__ == "__main__":

@@ -7,12 +7,46 @@ from functools import cached_property
 
 import numpy as np
 
-__all__ = ["Fragments", "LayeredFragments", "ScreenTriangles"]
+from shadekit.raster import kernels
+
+__all__ = ["Fragments", "LayeredFragments", "ScreenTriangles", "resolve", "resolve_barycentric"]
 
 
 def _read_only(array: np.ndarray) -> np.ndarray:
     array.flags.writeable = False
     return array
+
+
+#: An empty read-only index array: "none" for the resolve kernel's ``pixel`` argument.
+NONE = _read_only(np.zeros(0, np.int64))
+
+
+def _read_only_view(array: np.ndarray) -> np.ndarray:
+    view = np.ascontiguousarray(array).view()
+    view.flags.writeable = False
+    return view
+
+
+def resolve(screen: "ScreenTriangles", primitive, pixel, size, perspective_correct: bool, screen_linear: bool,
+            weights: bool = True):
+    """The resolve kernel on ``screen``: barycentrics, screen-linear weights, facing, surface and face.
+
+    Inputs are passed read-only so that numba compiles the kernel once.
+    """
+    width, height = size
+    n = len(primitive)
+    outputs = (np.empty((n if weights else 0, 3)), np.empty((n if screen_linear else 0, 3)), np.empty(n, np.bool_),
+               np.empty(n, np.int64), np.empty(n, np.int64))
+    kernels.resolve(screen.window_x, screen.window_y, screen.inv_w, screen.triangles, screen.clip_slot_array,
+                    screen.clip_barycentric, screen.source_face_array, screen.face_offsets,
+                    _read_only_view(np.asarray(primitive, dtype=np.int64)), _read_only_view(pixel), width,
+                    height, perspective_correct, *outputs)
+    return outputs
+
+
+def resolve_barycentric(screen: "ScreenTriangles", primitive, size, *, perspective_correct: bool) -> np.ndarray:
+    """Barycentrics (in the source faces) of a z-buffer's pixels: (H * W, 3), 0 where ``primitive < 0``."""
+    return resolve(screen, np.ravel(primitive), NONE, size, perspective_correct, False)[0]
 
 
 def _freeze(record) -> None:
@@ -108,7 +142,8 @@ class Fragments:
     face_id : (H, W) int64
         Index into that surface's ``prepared.triangles``, -1 where uncovered.
     barycentric : (H, W, 3) float64
-        Weights of the face's three vertices at the pixel centre, >= 0, summing to 1;
+        Weights of the face's three vertices at the pixel centre, >= 0, summing to 1
+        (resolved on first use when the rasterizer was not asked for them, as for flat shading);
         perspective-correct (OpenGL's interpolation of vertex attributes) or
         screen-linear (the course's scanline), see ``perspective_correct``; 0 where
         uncovered.
@@ -129,7 +164,7 @@ class Fragments:
 
     surface_id: np.ndarray
     face_id: np.ndarray
-    barycentric: np.ndarray
+    resolved_barycentric: np.ndarray | None
     depth: np.ndarray
     coverage: np.ndarray
     front_facing: np.ndarray
@@ -139,6 +174,16 @@ class Fragments:
 
     def __post_init__(self):
         _freeze(self)
+
+    @cached_property
+    def barycentric(self) -> np.ndarray:
+        """(H, W, 3) float64, see the class docstring (resolved here if the rasterizer left it)."""
+        if self.resolved_barycentric is not None:
+            return self.resolved_barycentric
+        height, width = self.face_id.shape
+        weights = resolve_barycentric(self.screen, self.primitive_id, self.size,
+                                      perspective_correct=self.perspective_correct)
+        return _read_only(weights.reshape(height, width, 3))
 
     @property
     def size(self) -> tuple[int, int]:
@@ -346,7 +391,8 @@ class LayeredFragments:
 
         face = image(self.fragment_face_id, -1)
         return Fragments(surface_id=image(self.fragment_surface_id, -1), face_id=face,
-                         barycentric=image(self.fragment_barycentric, 0.0), depth=image(self.fragment_depth, np.inf),
+                         resolved_barycentric=image(self.fragment_barycentric, 0.0),
+                         depth=image(self.fragment_depth, np.inf),
                          coverage=face >= 0, front_facing=image(self.fragment_front_facing, False),
                          primitive_id=image(self.fragment_primitive_id, -1),
                          perspective_correct=self.perspective_correct, screen=self.screen)

@@ -34,13 +34,13 @@ FILL_RULE = 1
 _HALF = SUBPIXEL // 2
 
 
-@kernel()
+@kernel(inline=True)
 def _edge(ax, ay, bx, by, px, py):
     """Twice the signed area of (a, b, p): > 0 when p is left of a -> b (y up). int64, exact."""
     return (bx - ax) * (py - ay) - (by - ay) * (px - ax)
 
 
-@kernel()
+@kernel(inline=True)
 def _owns_ties(dx, dy, fill_rule):
     """1 if a counter-clockwise edge with direction (dx, dy) owns pixel centres on it, else 0.
 
@@ -52,7 +52,7 @@ def _owns_ties(dx, dy, fill_rule):
     return 0
 
 
-@kernel()
+@kernel(inline=True)
 def _centre_range(lo, hi, n):
     """Indices k in [0, n) whose pixel centre ``SUBPIXEL * k + HALF`` lies in [lo, hi]."""
     first = (lo - _HALF + SUBPIXEL - 1) // SUBPIXEL
@@ -94,7 +94,7 @@ def _row_start(X, Y, a, b, c, sign, i0, j):
             -sign * (Y[b] - Y[a]) * SUBPIXEL)
 
 
-@kernel()
+@kernel(inline=True)
 def _plane_distance(plane, point):
     return plane[0] * point[0] + plane[1] * point[1] + plane[2] * point[2] + plane[3] * point[3]
 
@@ -231,24 +231,17 @@ def snap_vertices(clip, planes, width, height, limit):
 
 
 @kernel(parallel=True)
-def transform_vertices(points, matrix, planes, width, height, limit):
+def transform_vertices(points, matrix, planes, width, height, limit, outcode, X, Y, z, inv_w):
     """:func:`snap_vertices` of world points: the 4 x 4 clip matrix applied on the fly.
 
     Parameters
     ----------
     points : (n, 3) float64, world positions
     matrix : (4, 4) float64, world -> clip (projection @ view)
-
-    Returns
-    -------
-    outcode, X, Y, z, inv_w : as :func:`snap_vertices`
+    outcode, X, Y, z, inv_w : (n,) outputs, as :func:`snap_vertices` returns them
+        (allocated by the caller: numpy's allocations are reused, numba's fault in afresh)
     """
     n = points.shape[0]
-    outcode = np.empty(n, np.int64)
-    X = np.empty(n, np.int64)
-    Y = np.empty(n, np.int64)
-    z = np.empty(n)
-    inv_w = np.empty(n)
     for v in prange(n):
         x, y, w_ = points[v, 0], points[v, 1], points[v, 2]
         cx = matrix[0, 0] * x + matrix[0, 1] * y + matrix[0, 2] * w_ + matrix[0, 3]
@@ -257,15 +250,14 @@ def transform_vertices(points, matrix, planes, width, height, limit):
         cw = matrix[3, 0] * x + matrix[3, 1] * y + matrix[3, 2] * w_ + matrix[3, 3]
         outcode[v] = _outcode(planes, cx, cy, cz, cw)
         X[v], Y[v], z[v], inv_w[v] = _snap(cx, cy, cz, cw, width, height, limit)
-    return outcode, X, Y, z, inv_w
 
 
 @kernel(parallel=True)
-def setup_triangles(X, Y, outcode, triangles, width, height, band_height):
+def setup_triangles(X, Y, outcode, triangles, width, height, band_height, kind, first_band, last_band):
     """Classify every triangle and find the bands of rows whose pixel centres it may cover.
 
-    Returns
-    -------
+    Outputs (allocated by the caller)
+    ---------------------------------
     kind : (m,) int8, 0: every corner inside every plane; 1: all corners outside one
         plane (dropped); 2: crosses a plane (to clip)
     first_band, last_band : (m,) int64, the bands of ``band_height`` window rows its
@@ -273,9 +265,6 @@ def setup_triangles(X, Y, outcode, triangles, width, height, band_height):
         slivers, off screen, zero area, or kind != 0)
     """
     m = triangles.shape[0]
-    kind = np.empty(m, np.int8)
-    first_band = np.empty(m, np.int64)
-    last_band = np.empty(m, np.int64)
     for t in prange(m):
         a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
         oa, ob, oc = outcode[a], outcode[b], outcode[c]
@@ -292,7 +281,6 @@ def setup_triangles(X, Y, outcode, triangles, width, height, band_height):
         j0, j1 = _centre_range(min(Y[a], Y[b], Y[c]), max(Y[a], Y[b], Y[c]), height)
         if i0 <= i1 and j0 <= j1 and _edge(X[a], Y[a], X[b], Y[b], X[c], Y[c]) != 0:
             first_band[t], last_band[t] = j0 // band_height, j1 // band_height
-    return kind, first_band, last_band
 
 
 @kernel(parallel=True)
@@ -448,10 +436,22 @@ def _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t, px, 
     return w0, w1, w2, area > 0
 
 
+@kernel(inline=True)
+def _owner(offsets, index):
+    """The range ``offsets[k]:offsets[k+1]`` holding ``index``: a scan for a few surfaces, else a bisection."""
+    n = offsets.shape[0] - 1
+    if n <= 8:
+        k = 0
+        while k < n - 1 and index >= offsets[k + 1]:
+            k += 1
+        return k
+    return np.searchsorted(offsets, index, side="right") - 1
+
+
 @kernel(parallel=True)
 def resolve(X, Y, inv_w, triangles, clip_slot, clip_barycentric, source, face_offsets, primitive, pixel, width,
-            height, perspective, screen_linear):
-    """What each fragment is: its barycentrics in its *source* face, facing, surface and face.
+            height, perspective, barycentric, linear, front, surface_id, face_id):
+    """What each fragment is: its facing, surface and face, and (when asked) its barycentrics in its *source* face.
 
     Recomputes the three exact edge functions at the pixel centre (cheaper than
     storing them for every overdrawn fragment), divides by the area (screen-linear
@@ -468,43 +468,44 @@ def resolve(X, Y, inv_w, triangles, clip_slot, clip_barycentric, source, face_of
     pixel : (n,) or (0,) int64
     face_offsets : (n_surfaces + 1,) int64, scene-wide face ranges of the surfaces
     perspective : bool, the weights of ``barycentric``
-    screen_linear : bool, also return the screen-linear weights (else an empty array)
 
-    Returns
-    -------
-    barycentric : (n, 3) float64, 0 where uncovered
-    linear : (n, 3) or (0, 3) float64, screen-linear weights when asked
+    Outputs (allocated by the caller)
+    ---------------------------------
+    barycentric : (n, 3) float64, 0 where uncovered; (0, 3) to skip (flat shading needs none)
+    linear : (n, 3) float64, the screen-linear weights; (0, 3) to skip
     front : (n,) bool, counter-clockwise on screen (OpenGL's gl_FrontFacing), False where uncovered
     surface_id, face_id : (n,) int64, the surface and its face, -1 where uncovered
     """
     n = primitive.shape[0]
-    barycentric = np.empty((n, 3))
-    linear = np.empty((n if screen_linear else 0, 3))
-    front = np.empty(n, np.bool_)
-    surface_id = np.empty(n, np.int64)
-    face_id = np.empty(n, np.int64)
+    weights = barycentric.shape[0] > 0
+    screen_linear = linear.shape[0] > 0
     listed = pixel.shape[0] > 0
-    for f in prange(n):
-        t = primitive[f]
-        if t < 0:
-            barycentric[f, 0] = barycentric[f, 1] = barycentric[f, 2] = 0.0
+    rows = n // width if not listed else (n + width - 1) // width
+    for row in prange(rows):  # a row of pixels (z-buffer) or of ``width`` consecutive fragments (lists)
+        for f in range(row * width, min(n, (row + 1) * width)):
+            t = primitive[f]
+            if t < 0:
+                if weights:
+                    barycentric[f, 0] = barycentric[f, 1] = barycentric[f, 2] = 0.0
+                if screen_linear:
+                    linear[f, 0] = linear[f, 1] = linear[f, 2] = 0.0
+                front[f] = False
+                surface_id[f] = face_id[f] = -1
+                continue
+            p = pixel[f] if listed else f
+            i, j = (p % width, height - 1 - p // width) if listed else (f - row * width, height - 1 - row)
+            px, py = SUBPIXEL * i + _HALF, SUBPIXEL * j + _HALF
+            if weights:
+                w0, w1, w2, ccw = _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t, px, py,
+                                                  perspective)
+                barycentric[f, 0], barycentric[f, 1], barycentric[f, 2] = w0, w1, w2
             if screen_linear:
-                linear[f, 0] = linear[f, 1] = linear[f, 2] = 0.0
-            front[f] = False
-            surface_id[f] = face_id[f] = -1
-            continue
-        p = pixel[f] if listed else f
-        px, py = SUBPIXEL * (p % width) + _HALF, SUBPIXEL * (height - 1 - p // width) + _HALF
-        w0, w1, w2, ccw = _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t, px, py,
-                                          perspective)
-        barycentric[f, 0], barycentric[f, 1], barycentric[f, 2] = w0, w1, w2
-        if screen_linear:
-            w0, w1, w2, ccw = _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t, px, py,
-                                              False)
-            linear[f, 0], linear[f, 1], linear[f, 2] = w0, w1, w2
-        front[f] = ccw
-        face = source[t] if source.shape[0] > 0 else t  # empty: drawn triangle t is face t
-        surface = np.searchsorted(face_offsets, face, side="right") - 1
-        surface_id[f] = surface
-        face_id[f] = face - face_offsets[surface]
-    return barycentric, linear, front, surface_id, face_id
+                w0, w1, w2, ccw = _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t, px, py,
+                                                  False)
+                linear[f, 0], linear[f, 1], linear[f, 2] = w0, w1, w2
+            a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
+            front[f] = _edge(X[a], Y[a], X[b], Y[b], X[c], Y[c]) > 0
+            face = source[t] if source.shape[0] > 0 else t  # empty: drawn triangle t is face t
+            surface = _owner(face_offsets, face)
+            surface_id[f] = surface
+            face_id[f] = face - face_offsets[surface]

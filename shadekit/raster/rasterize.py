@@ -29,7 +29,8 @@ import numba
 import numpy as np
 
 from shadekit.raster import kernels
-from shadekit.raster.fragments import Fragments, LayeredFragments, ScreenTriangles
+from shadekit.raster.fragments import NONE as _NONE, Fragments, LayeredFragments, ScreenTriangles
+from shadekit.raster.fragments import resolve as _resolve, resolve_barycentric
 from shadekit.raster.geometry import scene_geometry
 from shadekit.scene import Scene
 
@@ -41,17 +42,9 @@ BAND_HEIGHT = 16
 #: The guard band: |x|, |y| up to this many pixels beyond the viewport are kept
 #: without clipping (keeps int64 edge functions exact: 2^20 px * 256 squared < 2^63).
 GUARD_PIXELS = 2 ** 19
-#: Empty index arrays: 'none' for the kernels' optional arguments (read-only for
-#: ``resolve``, writable for ``raster_bands``: numba compiles once per such flag).
-_NONE = np.zeros(0, np.int64)
-_NONE.flags.writeable = False
+#: An empty index array: 'none' for ``raster_bands``' optional arguments.
 _UNUSED = np.zeros(0, np.int64)
 
-
-def _read_only(array: np.ndarray) -> np.ndarray:
-    view = array.view()
-    view.flags.writeable = False
-    return view
 
 
 def project(scene: Scene, points) -> np.ndarray:
@@ -113,8 +106,12 @@ def _screen_triangles(scene: Scene) -> tuple[ScreenTriangles, np.ndarray, np.nda
     planes = _planes(width, height)
     limit = 4.0 * GUARD_PIXELS
     n_bands = (height + BAND_HEIGHT - 1) // BAND_HEIGHT
-    outcode, X, Y, z, inv_w = kernels.transform_vertices(points, _clip_matrix(scene), planes, width, height, limit)
-    kind, first_band, last_band = kernels.setup_triangles(X, Y, outcode, triangles, width, height, BAND_HEIGHT)
+    n, m = len(points), len(triangles)
+    outcode, X, Y = np.empty(n, np.int64), np.empty(n, np.int64), np.empty(n, np.int64)
+    z, inv_w = np.empty(n), np.empty(n)
+    kernels.transform_vertices(points, _clip_matrix(scene), planes, width, height, limit, outcode, X, Y, z, inv_w)
+    kind, first_band, last_band = np.empty(m, np.int8), np.empty(m, np.int64), np.empty(m, np.int64)
+    kernels.setup_triangles(X, Y, outcode, triangles, width, height, BAND_HEIGHT, kind, first_band, last_band)
     crossing = np.flatnonzero(kind != 0)
     if not crossing.size:  # the common case: nothing to drop or clip; empty arrays say so
         draw, source = triangles, _NONE
@@ -137,7 +134,9 @@ def _screen_triangles(scene: Scene) -> tuple[ScreenTriangles, np.ndarray, np.nda
             draw, source, clip_slot = draw[order], source[order], clip_slot[order]
         draw = np.ascontiguousarray(draw, dtype=np.int64)
         no_codes = np.zeros(len(X), np.int64)  # every drawn corner is inside now
-        _, first_band, last_band = kernels.setup_triangles(X, Y, no_codes, draw, width, height, BAND_HEIGHT)
+        kind, first_band, last_band = np.empty(len(draw), np.int8), np.empty(len(draw), np.int64), np.empty(
+            len(draw), np.int64)
+        kernels.setup_triangles(X, Y, no_codes, draw, width, height, BAND_HEIGHT, kind, first_band, last_band)
     band_start, band_triangles = kernels.bin_bands(first_band, last_band, n_bands, _chunks())
     screen = ScreenTriangles(
         window_x=X, window_y=Y, depth=z, inv_w=inv_w, triangles=draw, source_face_array=source,
@@ -149,20 +148,13 @@ def _screen_triangles(scene: Scene) -> tuple[ScreenTriangles, np.ndarray, np.nda
 
 
 
-def _resolve(screen: ScreenTriangles, primitive, pixel, size, perspective_correct: bool, screen_linear: bool):
-    """The resolve kernel on ``screen``: barycentrics, screen-linear weights, facing, surface and face."""
-    width, height = size
-    return kernels.resolve(screen.window_x, screen.window_y, screen.inv_w, screen.triangles, screen.clip_slot_array,
-                           screen.clip_barycentric, screen.source_face_array, screen.face_offsets,
-                           _read_only(np.ascontiguousarray(primitive, dtype=np.int64)), _read_only(pixel), width, height,
-                           perspective_correct, screen_linear)
-
-
-def rasterize_with_weights(scene: Scene, *, perspective_correct: bool = True,
-                           screen_linear: bool = False) -> tuple[Fragments, np.ndarray | None]:
+def rasterize_with_weights(scene: Scene, *, perspective_correct: bool = True, screen_linear: bool = False,
+                           weights: bool = True) -> tuple[Fragments, np.ndarray | None]:
     """:func:`rasterize`, and optionally the screen-linear weights of the same fragments (no second pass).
 
-    Returns ``(fragments, linear)``, ``linear`` (H, W, 3) or None.
+    ``weights=False`` leaves the barycentrics to be resolved on first use of
+    ``fragments.barycentric`` (flat shading reads none). Returns ``(fragments, linear)``,
+    ``linear`` (H, W, 3) or None.
     """
     width, height = scene.size
     screen, band_start, band_triangles = _screen_triangles(scene)
@@ -172,10 +164,11 @@ def rasterize_with_weights(scene: Scene, *, perspective_correct: bool = True,
                          band_start, band_triangles, width, height, BAND_HEIGHT, kernels.FILL_RULE, depth, primitive,
                          _UNUSED, _UNUSED)
     barycentric, linear, front, surface_id, face_id = _resolve(screen, primitive, _NONE, scene.size,
-                                                               perspective_correct, screen_linear)
+                                                               perspective_correct, screen_linear, weights)
     image = (height, width)
     fragments = Fragments(surface_id=surface_id.reshape(image), face_id=face_id.reshape(image),
-                          barycentric=barycentric.reshape(height, width, 3), depth=depth.reshape(image),
+                          resolved_barycentric=barycentric.reshape(height, width, 3) if weights else None,
+                          depth=depth.reshape(image),
                           coverage=primitive.reshape(image) >= 0, front_facing=front.reshape(image),
                           primitive_id=primitive.reshape(image), perspective_correct=perspective_correct,
                           screen=screen)
@@ -207,7 +200,8 @@ def screen_linear_weights(fragments: Fragments) -> np.ndarray:
     if not fragments.perspective_correct:
         return fragments.barycentric
     height, width = fragments.face_id.shape
-    barycentric = _resolve(fragments.screen, fragments.primitive_id.ravel(), _NONE, fragments.size, False, False)[0]
+    barycentric = resolve_barycentric(fragments.screen, fragments.primitive_id, fragments.size,
+                                      perspective_correct=False)
     return barycentric.reshape(height, width, 3)
 
 

@@ -213,6 +213,7 @@ def _viewer(camera) -> tuple[np.ndarray, bool]:
 
 
 _NO_WEIGHTS = _frozen(np.zeros((0, 0)), np.float64)
+_NO_BARYCENTRIC = _frozen(np.zeros((0, 3)), np.float64)
 
 
 def shade_arrays(scene: Scene, model: str, surface_id, face_id, front_facing, barycentric, weights=None,
@@ -231,7 +232,8 @@ def shade_arrays(scene: Scene, model: str, surface_id, face_id, front_facing, ba
         Each fragment's surface and face in it; -1 where there is none (background).
     front_facing : array_like of bool, shape (n,)
     barycentric : array_like, shape (n, 3)
-        Perspective-correct weights (world positions are where the fragment is).
+        Perspective-correct weights (world positions are where the fragment is); flat
+        reads none, and takes shape (0, 3) as well.
     weights : array_like, shape (n, 3), optional
         Weights to interpolate colours / normals with instead of ``barycentric``.
     visibility : array_like, shape (n_lights, n), optional
@@ -264,8 +266,9 @@ def shade_arrays(scene: Scene, model: str, surface_id, face_id, front_facing, ba
     position_weights = _frozen(barycentric, np.float64)
     weights = position_weights if weights is None else _frozen(weights, np.float64)
     n = len(surface_id)
-    if face_id.shape != (n,) or front_facing.shape != (n,) or position_weights.shape != (n, 3) \
-            or weights.shape != (n, 3):
+    expected = {(n, 3), (0, 3)} if code == kernels.FLAT else {(n, 3)}
+    if face_id.shape != (n,) or front_facing.shape != (n,) or position_weights.shape not in expected \
+            or weights.shape not in expected:
         raise ValueError("surface_id, face_id, front_facing must have shape (n,) and the barycentrics (n, 3), got "
                          f"{surface_id.shape}, {face_id.shape}, {front_facing.shape}, {position_weights.shape}, "
                          f"{weights.shape}")
@@ -297,12 +300,17 @@ def shade_arrays(scene: Scene, model: str, surface_id, face_id, front_facing, ba
                                                      triangles, len(samples[0]))
         kind, vector, _, coefficients, clamp = lights
         _, _, _, shininess, blinn, flags = materials
-        front_weights, back_weights = (_frozen(w, np.float64) for w in kernels.light_samples(
-            _frozen(need_front, np.uint8), _frozen(need_back, np.uint8), *samples, code == kernels.FLAT, view,
-            from_eye, kind, vector, coefficients, clamp, shininess, blinn, flags))
-    return kernels.shade_samples(code, surface_id, face_id, front_facing, position_weights, weights, visibility,
-                                 face_offsets, triangles, points, vertex_normals, front_weights, back_weights, view,
-                                 from_eye, *lights, *materials, _frozen(scene.background, np.float64))
+        front_weights = np.empty((len(need_front), 2 * n_lights))
+        back_weights = np.empty((len(need_back), 2 * n_lights))
+        kernels.light_samples(_frozen(need_front, np.uint8), _frozen(need_back, np.uint8), *samples,
+                              code == kernels.FLAT, view, from_eye, kind, vector, coefficients, clamp, shininess, blinn,
+                              flags, front_weights, back_weights)
+        front_weights, back_weights = _frozen(front_weights, np.float64), _frozen(back_weights, np.float64)
+    outputs = tuple(np.empty((n, 3)) for _ in range(4))  # rgb, ambient, diffuse, specular
+    kernels.shade_samples(code, surface_id, face_id, front_facing, position_weights, weights, visibility,
+                          face_offsets, triangles, points, vertex_normals, front_weights, back_weights, view,
+                          from_eye, *lights, *materials, _frozen(scene.background, np.float64), *outputs)
+    return outputs
 
 
 def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = True,
@@ -373,8 +381,10 @@ def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = Tr
         from shadekit.shadows.shaded import render_shadowed  # shadows build on this module
 
         return render_shadowed(scene, model, perspective_correct=perspective_correct)
+    interpolates = model != "flat"  # flat reads no barycentrics: they are resolved only if asked for later
     fragments, screen_linear = rasterize_with_weights(scene, perspective_correct=True,
-                                                      screen_linear=not perspective_correct)
+                                                      screen_linear=interpolates and not perspective_correct,
+                                                      weights=interpolates)
     if scanline:
         return _scanline_gouraud(scene, fragments, plan=current_plan)
     return shade_fragments(scene, fragments, model, screen_barycentric=screen_linear, plan=current_plan)
@@ -522,9 +532,10 @@ def shade_fragments(scene: Scene, fragments: Fragments, model: str, *, screen_ba
     weights = None if screen_barycentric is None else np.asarray(screen_barycentric, float).reshape(n, 3)
     if visibility is not None:
         visibility = np.asarray(visibility, float).reshape(len(scene.lights), n)
+    barycentric = _NO_BARYCENTRIC if model == "flat" else fragments.barycentric.reshape(n, 3)  # flat reads none
     rgb, ambient, diffuse, specular = shade_arrays(
         scene, model, fragments.surface_id.reshape(n), fragments.face_id.reshape(n),
-        fragments.front_facing.reshape(n), fragments.barycentric.reshape(n, 3), weights, visibility,
+        fragments.front_facing.reshape(n), barycentric, weights, visibility,
         plan=make_plan(scene) if plan is None else plan)
     image = (height, width, 3)
     return Frame(model=model, rgb=rgb.reshape(image), ambient=ambient.reshape(image), diffuse=diffuse.reshape(image),

@@ -142,13 +142,13 @@ def pack_materials(materials, ambient, terms) -> tuple[np.ndarray, ...]:
             np.array(flags, np.bool_).reshape(-1, 3))
 
 
-@kernel()
+@kernel(inline=True)
 def _clamped_dot(ax, ay, az, bx, by, bz):
     d = ax * bx + ay * by + az * bz
     return min(max(d, -1.0), 1.0)
 
 
-@kernel()
+@kernel(inline=True)
 def _power(cosine, shininess):
     """``cosine ** shininess`` for cosine in [0, 1] with the cutoff; ``0 ** 0 = 1``."""
     if shininess == 0.0:
@@ -166,7 +166,7 @@ def _view(px, py, pz, view, view_from_eye):
         return view[0], view[1], view[2]
     vx, vy, vz = view[0] - px, view[1] - py, view[2] - pz
     length = math.sqrt(vx * vx + vy * vy + vz * vz)
-    if length > 0.0 and math.isfinite(length):
+    if 0.0 < length < math.inf:
         return vx / length, vy / length, vz / length
     return 0.0, 0.0, 0.0
 
@@ -182,7 +182,7 @@ def _light_weights(px, py, pz, nx, ny, nz, vx, vy, vz, li, kind, vector, coeffic
     if kind[li] == _POINT:
         lx, ly, lz = vector[li, 0] - px, vector[li, 1] - py, vector[li, 2] - pz
         distance = math.sqrt(lx * lx + ly * ly + lz * lz)
-        if not (distance > 0.0 and math.isfinite(distance)):
+        if not 0.0 < distance < math.inf:
             return 0.0, 0.0  # the point is at the light: L undefined, no light (as illuminate)
         lx, ly, lz = lx / distance, ly / distance, lz / distance
         denominator = coefficients[li, 0] + coefficients[li, 1] * distance + coefficients[li, 2] * distance * distance
@@ -203,7 +203,7 @@ def _light_weights(px, py, pz, nx, ny, nz, vx, vy, vz, li, kind, vector, coeffic
         if blinn:
             hx, hy, hz = lx + vx, ly + vy, lz + vz
             length = math.sqrt(hx * hx + hy * hy + hz * hz)
-            if length > 0.0 and math.isfinite(length):
+            if 0.0 < length < math.inf:
                 hx, hy, hz = hx / length, hy / length, hz / length
             else:
                 hx, hy, hz = 0.0, 0.0, 0.0
@@ -293,7 +293,7 @@ def mark_samples(model, surface_id, face_id, front, face_offsets, triangles, n_s
 
 @kernel(parallel=True)
 def light_samples(need_front, need_back, positions, normals, sample_offsets, toward_view, view, view_from_eye,
-                  kind, vector, coefficients, clamp, shininess, blinn, flags):
+                  kind, vector, coefficients, clamp, shininess, blinn, flags, front_weights, back_weights):
     """Each light's two weights at the samples that need them (flat: faces, Gouraud: vertices).
 
     Parameters
@@ -306,23 +306,24 @@ def light_samples(need_front, need_back, positions, normals, sample_offsets, tow
     kind, vector, coefficients, clamp : from :func:`pack_lights`
     shininess, blinn, flags : (S,) / (S,) / (S, 3), from :func:`pack_materials`
 
-    Returns
-    -------
+    Outputs (allocated by the caller)
+    ---------------------------------
     front_weights, back_weights : (k, 2 * n_lights) float64
         ``(fat N·L, fat lum (R·V)^n)`` of light l in columns 2l, 2l + 1; 0 where not
         needed (``back_weights`` has 0 rows when ``need_back`` is empty).
     """
     n_lights = kind.shape[0]
-    front_weights = np.zeros((positions.shape[0], 2 * n_lights))
-    back_weights = np.zeros((need_back.shape[0], 2 * n_lights))
     n_surfaces = sample_offsets.shape[0] - 1
     for surface in range(n_surfaces):
         want_diffuse, want_specular, want_attenuation = flags[surface, 0], flags[surface, 1], flags[surface, 2]
-        if not (want_diffuse or want_specular) or n_lights == 0:
-            continue
+        unlit = not (want_diffuse or want_specular) or n_lights == 0
         for s in prange(sample_offsets[surface], sample_offsets[surface + 1]):
             back = need_back.shape[0] > 0 and need_back[s] != 0
-            if need_front[s] == 0 and not back:
+            for column in range(2 * n_lights):
+                front_weights[s, column] = 0.0
+                if need_back.shape[0] > 0:
+                    back_weights[s, column] = 0.0
+            if unlit or (need_front[s] == 0 and not back):
                 continue
             px, py, pz = positions[s, 0], positions[s, 1], positions[s, 2]
             nx, ny, nz = normals[s, 0], normals[s, 1], normals[s, 2]
@@ -349,7 +350,8 @@ def light_samples(need_front, need_back, positions, normals, sample_offsets, tow
 @kernel(parallel=True)
 def shade_samples(model, surface_id, face_id, front, position_weights, weights, visibility, face_offsets,
                   triangles, points, vertex_normals, front_weights, back_weights, view, view_from_eye, kind, vector,
-                  radiance, coefficients, clamp, ambient_rgb, kd, ks, shininess, blinn, flags, background):
+                  radiance, coefficients, clamp, ambient_rgb, kd, ks, shininess, blinn, flags, background,
+                  rgb, ambient, diffuse, specular):
     """The shade pass: every fragment's ambient, diffuse and specular terms and colour, in one go.
 
     Parameters
@@ -369,8 +371,8 @@ def shade_samples(model, surface_id, face_id, front, position_weights, weights, 
     ambient_rgb, kd, ks, shininess, blinn, flags : from :func:`pack_materials`
     background : (3,) float64
 
-    Returns
-    -------
+    Outputs (allocated by the caller: numpy's allocations are reused, numba's fault in afresh)
+    ------------------------------------------------------------------------------------------
     rgb, ambient, diffuse, specular : (n, 3) float64
         ``rgb = ambient + diffuse + specular`` where a fragment is, ``background`` (and
         zero terms) elsewhere.
@@ -378,10 +380,6 @@ def shade_samples(model, surface_id, face_id, front, position_weights, weights, 
     n = surface_id.shape[0]
     n_lights = kind.shape[0]
     shadowed = visibility.shape[0] > 0
-    rgb = np.empty((n, 3))
-    ambient = np.empty((n, 3))
-    diffuse = np.empty((n, 3))
-    specular = np.empty((n, 3))
     for f in prange(n):
         surface = surface_id[f]
         if surface < 0:
@@ -405,7 +403,7 @@ def shade_samples(model, surface_id, face_id, front, position_weights, weights, 
             nz = wa * vertex_normals[a, 2] + wb * vertex_normals[b, 2] + wc * vertex_normals[c3, 2]
             length = math.sqrt(nx * nx + ny * ny + nz * nz)
             # Renormalised; two-sided; a vanished normal gets ambient light only.
-            scale = (1.0 / length if front[f] else -1.0 / length) if (length > 0.0 and math.isfinite(length)) else 0.0
+            scale = (1.0 / length if front[f] else -1.0 / length) if 0.0 < length < math.inf else 0.0
             nx, ny, nz = nx * scale, ny * scale, nz * scale
             vx, vy, vz = _view(px, py, pz, view, view_from_eye)
             for li in range(n_lights):
@@ -445,4 +443,3 @@ def shade_samples(model, surface_id, face_id, front, position_weights, weights, 
         rgb[f, 0] = ambient[f, 0] + d0 + s0
         rgb[f, 1] = ambient[f, 1] + d1 + s1
         rgb[f, 2] = ambient[f, 2] + d2 + s2
-    return rgb, ambient, diffuse, specular

@@ -52,7 +52,7 @@ def render_shadowed(scene: Scene, model: str = "phong", *, perspective_correct: 
     """
     method = scene.shadows or "zpass"
     fragments, screen_linear = rasterize_with_weights(scene, perspective_correct=True,
-                                                      screen_linear=not perspective_correct)
+                                                      screen_linear=model != "flat" and not perspective_correct)
     if method.startswith("stencil-"):
         shadows = stencil_shadows(scene, method=method.removeprefix("stencil-"))
     else:
