@@ -20,6 +20,11 @@ __all__ = ["ShadekitAccessor"]
 class ShadekitAccessor:
     """Shade a mesh in place of building a Scene by hand.
 
+    Parameters
+    ----------
+    mesh : pyvista.DataSet
+        The mesh the accessor is read from (``mesh.shadekit``); never modified.
+
     Examples
     --------
     >>> import pyvista as pv
@@ -58,5 +63,15 @@ class ShadekitAccessor:
 
     def preparation(self, *, normals: str = "mean", weld: bool = False,
                     feature_angle: float | None = None) -> PreparationReport:
-        """What :func:`shadekit.prepare_mesh` would change on this mesh."""
+        """What :func:`shadekit.prepare_mesh` would change on this mesh.
+
+        Parameters
+        ----------
+        normals, weld, feature_angle : keyword-only
+            As for :class:`shadekit.Surface`.
+
+        Returns
+        -------
+        PreparationReport
+        """
         return Surface(self._mesh, Material(), normals=normals, weld=weld, feature_angle=feature_angle).prepared.report

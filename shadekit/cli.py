@@ -108,7 +108,25 @@ def _compare(args) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``shadekit`` command."""
+    """Entry point of the ``shadekit`` command.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after ``shadekit``; ``sys.argv[1:]`` if omitted.
+
+    Returns
+    -------
+    int
+        The exit status (bad input exits with a one-line message instead).
+
+    Examples
+    --------
+    >>> main(["compare", "no-such-mesh.obj"])
+    Traceback (most recent call last):
+    ...
+    SystemExit: shadekit compare: mesh file 'no-such-mesh.obj' does not exist
+    """
     args = _parser().parse_args(argv)
     try:
         if args.command == "compare":

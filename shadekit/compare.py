@@ -16,7 +16,7 @@ import numpy as np
 
 from shadekit import fields
 from shadekit.plan import plan as make_plan
-from shadekit.plots.images import image_panels, signed_difference
+from shadekit.plots.images import add_signed_colorbar, image_panels, signed_difference
 from shadekit.scene import DirectionalLight, Material, PointLight, Scene, Surface
 from shadekit.shading import shade
 from shadekit.shading.fragment import render
@@ -27,8 +27,9 @@ __all__ = ["Comparison", "compare", "coincident_flat_scene", "difference_stats",
 
 VTK_GOURAUD_NOTE = ("VTK's 'Gouraud' lights each fragment (= its Phong).\n"
                     "True Gouraud interpolates vertex colours:\n"
-                    "highlights inside a facet are lost (blue).\n"
-                    "Difference maps: full colour at 16 grey levels.")
+                    "highlights inside a facet are lost (blue).")
+#: Grey levels of full colour in the difference maps (and the ends of their colour bar).
+DIFFERENCE_SCALE = 16
 
 
 def interior_mask(coverage: np.ndarray) -> np.ndarray:
@@ -192,7 +193,22 @@ class Comparison:
     notes: list[str] = field(default_factory=list)
 
     def figure(self, *, off_screen: bool = True):
-        """A pyvista plotter, 3 x 3 panels: VTK's row, shadekit's row, their signed differences."""
+        """A pyvista plotter, 3 x 3 panels: VTK's row, shadekit's row, their signed differences.
+
+        Under the panels, a strip with the difference maps' colour bar, in signed grey
+        levels (red: shadekit brighter, blue: darker, full colour at +-16 levels and
+        beyond), and the note on VTK's "Gouraud".
+
+        Parameters
+        ----------
+        off_screen : bool, keyword-only
+            Render off-screen (for ``screenshot``).
+
+        Returns
+        -------
+        pyvista.Plotter
+            Not shown yet.
+        """
         interior = interior_mask(self.coverage)
         panels = [("VTK flat", self.images["vtk_flat"]), ("VTK 'Gouraud' (per fragment!)", self.images["vtk_gouraud"]),
                   ("VTK Phong", self.images["vtk_phong"])]
@@ -200,12 +216,24 @@ class Comparison:
         for model, label in (("flat", "flat"), ("gouraud", "Gouraud (true)"), ("phong", "Phong")):
             stats = self.differences[PAIRS[model]]
             panels.append((f"shadekit {label}", self.images[f"shadekit_{model}"]))
-            rows.append((f"minus VTK: max {stats['max']}, mean {stats['mean']:.2f}\n"
-                         "red brighter, blue darker",
-                         signed_difference(self.images[f"shadekit_{model}"], self.images[f"vtk_{model}"], mask=interior)))
-        return image_panels(panels + rows, columns=3, footer=VTK_GOURAUD_NOTE, footer_panel=1, off_screen=off_screen)
+            rows.append((f"shadekit {label} minus VTK\nmax {stats['max']}, mean {stats['mean']:.2f} levels",
+                         signed_difference(self.images[f"shadekit_{model}"], self.images[f"vtk_{model}"],
+                                           mask=interior, scale=DIFFERENCE_SCALE)))
+        height, width = self.images["vtk_flat"].shape[:2]
+        strip = max(70, round(0.22 * height))
+        plotter = image_panels(panels + rows, columns=3, footer=VTK_GOURAUD_NOTE, strip=strip, off_screen=off_screen)
+        add_signed_colorbar(plotter, scale=DIFFERENCE_SCALE, position=(0.02, 0.04), size=(0.5, 0.92),
+                            title="shadekit minus VTK (grey levels of 255): red brighter, blue darker",
+                            font_size=max(10, round(18 * min(width, height) / 400)))
+        return plotter
 
     def as_dict(self) -> dict:
+        """JSON-ready form: the scene, the plan, the differences and the notes.
+
+        Returns
+        -------
+        dict
+        """
         return {"scene": scene_description(self.scene), "plan": self.plan, "differences": self.differences,
                 "notes": self.notes}
 

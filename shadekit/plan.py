@@ -60,7 +60,17 @@ class Plan:
     passes: dict[str, Decision] = field(default_factory=dict)
 
     def runs(self, term: str) -> bool:
-        """True if ``term`` runs on any surface, or the scene-level pass ``term`` runs."""
+        """True if ``term`` runs on any surface, or the scene-level pass ``term`` runs.
+
+        Parameters
+        ----------
+        term : str
+            One of :data:`TERMS` or a pass name (``"shadows"``, ...).
+
+        Returns
+        -------
+        bool
+        """
         if term in PASSES:
             return self.passes[term].runs
         if term not in TERMS:

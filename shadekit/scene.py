@@ -302,7 +302,19 @@ class Camera:
         return camera_math.view_matrix(self.position, self.focal_point, self.view_up)
 
     def projection_matrix(self, aspect: float, clipping_range: tuple[float, float]) -> np.ndarray:
-        """View -> clip 4x4 matrix (VTK's ``GetProjectionTransformMatrix(aspect, -1, 1)``)."""
+        """View -> clip 4x4 matrix (VTK's ``GetProjectionTransformMatrix(aspect, -1, 1)``).
+
+        Parameters
+        ----------
+        aspect : float
+            Image width over height.
+        clipping_range : (near, far)
+            Distances of the near and far planes from the eye.
+
+        Returns
+        -------
+        numpy.ndarray, shape (4, 4)
+        """
         near, far = clipping_range
         return camera_math.projection_matrix(self.view_angle, aspect, near, far, self.parallel_scale)
 

@@ -224,8 +224,19 @@ def apply_material(prop: vtk.vtkProperty, material, ambient) -> None:
 
 
 def surface_mesh(surface, interpolation: str) -> pv.PolyData:
-    """The prepared mesh as VTK should get it: flat draws with the face normals, the others
-    with the vertex normals (``Normals``)."""
+    """The prepared mesh as VTK should get it, with the normals of ``interpolation``.
+
+    Parameters
+    ----------
+    surface : Surface
+    interpolation : {"flat", "gouraud", "phong"}
+        Flat draws with the face normals, the others with the vertex normals (``Normals``).
+
+    Returns
+    -------
+    pyvista.PolyData
+        A new mesh.
+    """
     mesh = surface.prepared.to_polydata(carry_arrays=False)
     if interpolation == "flat":
         mesh.point_data.remove(fields.NORMALS)

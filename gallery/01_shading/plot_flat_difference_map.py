@@ -29,7 +29,7 @@ pv.OFF_SCREEN = True
 out = Path(os.environ.get("SHADEKIT_GALLERY_OUT", "gallery_output"))
 out.mkdir(parents=True, exist_ok=True)
 
-bunny = Path(__file__).resolve().parents[2].parent / "shared" / "meshes" / "stanford-bunny.obj"
+bunny = Path(globals().get("__file__", "plot.py")).resolve().parents[2].parent / "shared" / "meshes" / "stanford-bunny.obj"  # sphinx-gallery: no __file__, the cwd is the script's folder
 ellipsoid = pv.ParametricEllipsoid(1.5, 1.0, 0.7, u_res=24, v_res=14)
 
 # %%

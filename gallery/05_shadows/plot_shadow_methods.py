@@ -39,7 +39,7 @@ from shadekit.shadows.comparison import compare_shadows, format_table, shadow_sc
 pv.OFF_SCREEN = True
 out = Path(os.environ.get("SHADEKIT_GALLERY_OUT", "gallery_output"))
 out.mkdir(parents=True, exist_ok=True)
-bunny_file = Path(__file__).resolve().parents[2].parent / "shared" / "meshes" / "stanford-bunny.obj"
+bunny_file = Path(globals().get("__file__", "plot.py")).resolve().parents[2].parent / "shared" / "meshes" / "stanford-bunny.obj"  # sphinx-gallery: no __file__, the cwd is the script's folder
 
 # %%
 # The scenes, 160 x 120 pixels (the figures draw each pixel as 2 x 2).

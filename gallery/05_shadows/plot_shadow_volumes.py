@@ -34,7 +34,7 @@ from shadekit.vtkref import scene_plotter
 pv.OFF_SCREEN = True
 out = Path(os.environ.get("SHADEKIT_GALLERY_OUT", "gallery_output"))
 out.mkdir(parents=True, exist_ok=True)
-bunny_file = Path(__file__).resolve().parents[2].parent / "shared" / "meshes" / "stanford-bunny.obj"
+bunny_file = Path(globals().get("__file__", "plot.py")).resolve().parents[2].parent / "shared" / "meshes" / "stanford-bunny.obj"  # sphinx-gallery: no __file__, the cwd is the script's folder
 
 # %%
 # The scenes: a sphere, and the bunny when the shared meshes are present, over a

@@ -107,18 +107,34 @@ class Ellipsoid:
     def point(self, polar, azimuth) -> np.ndarray:
         """Surface points of parameters ``polar`` in [0, pi] (from +z) and ``azimuth`` (radians).
 
-        ``p = center + (a sin(polar) cos(azimuth), b sin(polar) sin(azimuth), c cos(polar))``;
-        shape: the broadcast of the two arguments, plus (3,).
+        Parameters
+        ----------
+        polar, azimuth : array_like
+            Radians; broadcast together.
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., 3)
+            ``p = center + (a sin(polar) cos(azimuth), b sin(polar) sin(azimuth), c cos(polar))``;
+            shape: the broadcast of the two arguments, plus (3,).
         """
         polar, azimuth = np.broadcast_arrays(np.asarray(polar, float), np.asarray(azimuth, float))
         unit = np.stack([np.sin(polar) * np.cos(azimuth), np.sin(polar) * np.sin(azimuth), np.cos(polar)], axis=-1)
         return np.asarray(self.center) + unit * np.asarray(self.semi_axes)
 
     def normals(self, points) -> np.ndarray:
-        """Outward unit normals ``normalize((p - center) / semi_axes^2)`` at ``points`` (..., 3).
+        """Outward unit normals ``normalize((p - center) / semi_axes^2)`` at ``points``.
 
-        Exact for points on the surface; for other points, the normal of the
-        concentric, similar ellipsoid through them.
+        Parameters
+        ----------
+        points : array_like, shape (..., 3)
+            World frame.
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., 3)
+            Exact for points on the surface; for other points, the normal of the
+            concentric, similar ellipsoid through them.
         """
         gradient = (np.asarray(points, dtype=float) - np.asarray(self.center)) / np.square(self.semi_axes)
         return gradient / np.linalg.norm(gradient, axis=-1, keepdims=True)
@@ -157,7 +173,15 @@ class Ellipsoid:
     def intersect(self, origins, directions) -> np.ndarray:
         """Ray parameter ``t >= 0`` of the first hit, NaN where the ray misses (see :meth:`roots`).
 
-        The smaller root, or the larger one from an origin inside; shape (...).
+        Parameters
+        ----------
+        origins, directions : array_like, shape (..., 3)
+            World frame, as for :meth:`roots`.
+
+        Returns
+        -------
+        numpy.ndarray, shape (...)
+            The smaller root, or the larger one from an origin inside.
         """
         near, far = self.roots(origins, directions)
         t = np.where(near >= 0, near, far)
@@ -303,6 +327,11 @@ def pixel_rays(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     ``(2x / W - 1, 1 - 2y / H)``; the NDC point on the near plane is taken back to
     world coordinates with the inverse of ``projection @ view`` (float64), by
     :func:`shadekit.geometry.camera.pixel_ray_ends`.
+
+    Parameters
+    ----------
+    scene : Scene
+        Its camera and size.
 
     Returns
     -------
@@ -590,6 +619,15 @@ class AccuracySweep:
     def read_json(cls, path) -> AccuracySweep:
         """The sweep written to ``accuracy.json`` by :func:`run_accuracy_sweep` (to redraw or compare).
 
+        Parameters
+        ----------
+        path : str or path-like
+            The JSON file.
+
+        Returns
+        -------
+        AccuracySweep
+
         Examples
         --------
         >>> import tempfile
@@ -606,7 +644,16 @@ class AccuracySweep:
                    metadata=document, json_path=path)
 
     def of(self, model: str) -> list[AccuracyRun]:
-        """The runs of one model, coarsest level first."""
+        """The runs of one model, coarsest level first.
+
+        Parameters
+        ----------
+        model : {"flat", "gouraud", "phong"}
+
+        Returns
+        -------
+        list of AccuracyRun
+        """
         return sorted((run for run in self.runs if run.model == model), key=lambda run: run.triangles)
 
     def table(self) -> str:

@@ -413,7 +413,7 @@ def rgb_to_hsv(rgb, *, undefined_hue: float = np.nan):
 def rgb_to_hls(rgb, *, undefined_hue: float = np.nan):
     """Convert RGB to HLS, the double hexcone model (H, L, S order).
 
-    L = (max + min) / 2, S = (max - min) / (1 - |2 L - 1|), that is
+    L = (max + min) / 2, S = (max - min) / (1 - abs(2 L - 1)), that is
     (max - min) / (max + min) for L <= 0.5 and (max - min) / (2 - max - min)
     above, and H the same hexcone hue as :func:`rgb_to_hsv`, in degrees.
     Pure primaries and their complements sit at S = 1, L = 0.5.  The order

@@ -167,7 +167,7 @@ def double_hexcone_xyz(hls):
     Returns
     -------
     numpy.ndarray, shape (..., 3)
-        x, y = S (1 - |2 L - 1|) * corner(H), z = L; the pure hues are the
+        x, y = S (1 - abs(2 L - 1)) * corner(H), z = L; the pure hues are the
         widest hexagon, at z = 0.5.
 
     Notes

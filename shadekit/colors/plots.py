@@ -179,7 +179,7 @@ def _tube(pv, points, radius, rgb=None):
     return line.tube(radius=radius, n_sides=12)
 
 
-def _add_hexcone_scene(plotter, pv, model: str, path_colours, opacity: float):
+def _add_hexcone_scene(plotter, pv, model: str, path_colours, opacity: float, text_scale: float = 1.0):
     to_xyz = hexcone_xyz if model == "hsv" else double_hexcone_xyz
     to_model = rgb_to_hsv if model == "hsv" else rgb_to_hls
     mesh = hexcone_mesh() if model == "hsv" else double_hexcone_mesh()
@@ -203,7 +203,7 @@ def _add_hexcone_scene(plotter, pv, model: str, path_colours, opacity: float):
         ring[:, :2] *= 1.004
         plotter.add_mesh(_tube(pv, ring, 0.006), color="black")
         label = f"{'V' if model == 'hsv' else 'L'} = {level:g}"
-        plotter.add_point_labels([ring[210] * [1.06, 1.06, 1]], [label], font_size=13,
+        plotter.add_point_labels([ring[210] * [1.06, 1.06, 1]], [label], font_size=max(7, round(13 * text_scale)),
                                  show_points=False, shape=None, always_visible=True)
 
     # Complementary pairs: chords through the axis on the widest hexagon.
@@ -225,10 +225,10 @@ def _add_hexcone_scene(plotter, pv, model: str, path_colours, opacity: float):
         corners_model = corners_model[:, [0, 2, 1]]
     corners = to_xyz(corners_model) * [1.16, 1.16, 1]
     plotter.add_point_labels(corners, [f"{n} {h}\N{DEGREE SIGN}" for h, n in _HUE_NAMES.items()],
-                             font_size=14, show_points=False, shape_opacity=0.6,
+                             font_size=max(7, round(14 * text_scale)), show_points=False, shape_opacity=0.6,
                              always_visible=True)
     ends = [[0, 0, -0.06], [0, 0, 1.08]]
-    plotter.add_point_labels(ends, ["black", "white"], font_size=14, show_points=False,
+    plotter.add_point_labels(ends, ["black", "white"], font_size=max(7, round(14 * text_scale)), show_points=False,
                              shape_opacity=0.6, always_visible=True)
 
     # The RGB path (straight in the cube) and the model's path between two colours.
@@ -243,8 +243,24 @@ def _add_hexcone_scene(plotter, pv, model: str, path_colours, opacity: float):
                          color=tuple(c))
 
 
+#: Directions from each solid toward the eye in :func:`plot_hexcones`: a side elevation,
+#: low enough that both solids read as cones, high enough to see into the top hexagon.
+HEXCONE_VIEW = {"hsv": (0.62, -0.78, 0.3), "hls": (0.62, -0.78, 0.22)}
+
+
+def _label_anchors(model: str) -> np.ndarray:
+    """Every point :func:`_add_hexcone_scene` labels or draws, to frame the camera on."""
+    to_xyz = hexcone_xyz if model == "hsv" else double_hexcone_xyz
+    level = 1.0 if model == "hsv" else 0.5
+    corners = np.array([[h, 1.0, level] for h in range(0, 360, 30)], dtype=float)
+    if model == "hls":
+        corners = corners[:, [0, 2, 1]]
+    rim = to_xyz(corners) * [1.26, 1.26, 1]  # the hue labels' text reaches past their anchors
+    return np.vstack([rim, [[0, 0, -0.1], [0, 0, 1.12]]])
+
+
 def plot_hexcones(filename=None, *, path_colours=DEFAULT_PATH_COLOURS, opacity: float = 0.45,
-                  window_size=(1600, 800)):
+                  window_size=(1600, 600)):
     """The HSV hexcone and the HLS double hexcone, side by side.
 
     Each solid is coloured by its own colours and drawn translucent so that
@@ -265,8 +281,10 @@ def plot_hexcones(filename=None, *, path_colours=DEFAULT_PATH_COLOURS, opacity: 
         The endpoints of the two interpolation paths.
     opacity : float, default 0.45
         Opacity of the solids.
-    window_size : (int, int), default (1600, 800)
-        Image size in pixels.
+    window_size : (int, int), default (1600, 600)
+        Image size in pixels. Each solid is seen from a side elevation
+        (:data:`HEXCONE_VIEW`) and framed so that it, its apexes and its labels
+        fill its half of the image (:func:`shadekit.scenes.fit_camera`).
 
     Returns
     -------
@@ -288,7 +306,8 @@ def plot_hexcones(filename=None, *, path_colours=DEFAULT_PATH_COLOURS, opacity: 
     ):
         plotter.subplot(0, column)
         plotter.set_background("white")
-        _add_hexcone_scene(plotter, pv, model, (c1, c2), opacity)
+        # Label sizes are in pixels: scale them with the window, as the solid is.
+        _add_hexcone_scene(plotter, pv, model, (c1, c2), opacity, text_scale=min(window_size[0] / 1600, 1.5))
         # Text sizes are in points: scale them with the window so titles fit any size.
         plotter.add_text(title, font_size=max(6, round(13 * (window_size[0] / 1600) ** 1.5)), color="black",
                          position="upper_edge")
@@ -298,9 +317,14 @@ def plot_hexcones(filename=None, *, path_colours=DEFAULT_PATH_COLOURS, opacity: 
             " grey chords: complements",
             font_size=10, color="black", position="lower_left",
         )
-        eye = (2.4, -3.0, 2.7) if model == "hsv" else (2.5, -3.1, 1.7)
-        plotter.camera_position = [eye, (0, 0, 0.45), (0, 0, 1)]
-        plotter.camera.zoom(0.82)  # room for the hue labels at the rim
+        from shadekit.scenes import fit_camera  # noqa: PLC0415
+
+        camera = fit_camera(_label_anchors(model), direction=HEXCONE_VIEW[model], view_up=(0, 0, 1),
+                            size=(window_size[0] // 2, round(0.84 * window_size[1])), fill=0.9, view_angle=20.0)
+        plotter.camera_position = [camera.position, camera.focal_point, camera.view_up]
+        # Framed in the middle 84 % of the height: room for the title above and the footer below.
+        plotter.camera.view_angle = 2 * np.degrees(np.arctan(np.tan(np.radians(camera.view_angle / 2)) / 0.84))
+        plotter.camera.reset_clipping_range()
     return _show_plotter(plotter, filename)
 
 

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
-__all__ = ["add_image", "difference_heatmap", "signed_difference", "image_panels"]
+__all__ = ["add_image", "add_signed_colorbar", "difference_heatmap", "image_panels", "signed_colorbar_colors",
+           "signed_difference"]
 
 
 def add_image(plotter: pv.Plotter, image: np.ndarray, title: str | None = None, *, font_size: int = 9) -> None:
@@ -53,7 +54,7 @@ def add_image(plotter: pv.Plotter, image: np.ndarray, title: str | None = None, 
 
 
 def difference_heatmap(a: np.ndarray, b: np.ndarray, *, scale: float = 16.0, mask=None) -> np.ndarray:
-    """|a - b| (max over channels, grey levels) as a black -> red -> yellow image.
+    """``|a - b|`` (max over channels, grey levels) as a black -> red -> yellow image.
 
     Parameters
     ----------
@@ -120,8 +121,98 @@ def signed_difference(ours: np.ndarray, reference: np.ndarray, *, scale: float =
     return out
 
 
+def signed_colorbar_colors(scale: float = 16.0) -> tuple[np.ndarray, np.ndarray]:
+    """The colours :func:`signed_difference` gives to each signed difference from -scale to +scale.
+
+    Computed by :func:`signed_difference` itself, so a colour bar made from them is the map's.
+
+    Parameters
+    ----------
+    scale : float
+        Grey levels of full intensity (rounded to an integer number of levels, at most 127).
+
+    Returns
+    -------
+    levels : numpy.ndarray of int, shape (2 n + 1,)
+        Signed grey levels -n .. n, n = round(scale).
+    colors : numpy.ndarray of uint8, shape (2 n + 1, 3)
+
+    Examples
+    --------
+    >>> levels, colors = signed_colorbar_colors(2)
+    >>> levels.tolist(), colors.tolist()
+    ([-2, -1, 0, 1, 2], [[0, 64, 255], [0, 32, 128], [0, 0, 0], [128, 0, 0], [255, 0, 0]])
+    """
+    n = int(round(scale))
+    if not 1 <= n <= 127:
+        raise ValueError(f"scale must be between 1 and 127 grey levels, got {scale!r}")
+    levels = np.arange(-n, n + 1)
+    ours = np.repeat((128 + levels).astype(np.uint8)[None, :, None], 3, axis=2)
+    reference = np.full_like(ours, 128)
+    return levels, signed_difference(ours, reference, scale=scale)[0]
+
+
+def add_signed_colorbar(plotter: pv.Plotter, *, scale: float = 16.0,
+                        title: str = "shadekit minus VTK (grey levels of 255)", position=(0.04, 0.2),
+                        size=(0.45, 0.5), font_size: int = 10) -> None:
+    """A horizontal colour bar of :func:`signed_difference`'s colours, in signed grey levels.
+
+    Drawn in the plotter's active renderer (normalised viewport coordinates); labels
+    at -scale, -scale/2, 0, +scale/2, +scale; differences beyond +-scale have the end colours.
+
+    Parameters
+    ----------
+    plotter : pyvista.Plotter
+    scale : float, keyword-only
+        The ``scale`` the difference maps were drawn with.
+    title : str, keyword-only
+    position, size : (float, float), keyword-only
+        Lower-left corner and size of the bar with its labels, in the renderer's viewport.
+    font_size : int, keyword-only
+        Label size in points (the title is the same size).
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> pl = pv.Plotter(off_screen=True, window_size=(200, 60))
+    >>> add_signed_colorbar(pl)
+    >>> pl.close()
+    """
+    import vtk
+
+    levels, colors = signed_colorbar_colors(scale)
+    table = vtk.vtkLookupTable()
+    table.SetNumberOfTableValues(len(levels))
+    table.SetTableRange(-scale, scale)
+    for index, color in enumerate(colors):
+        table.SetTableValue(index, *(color / 255.0), 1.0)
+    table.Build()
+    bar = vtk.vtkScalarBarActor()
+    bar.SetLookupTable(table)
+    bar.SetOrientationToHorizontal()
+    bar.SetTitle(title)
+    bar.SetNumberOfLabels(5)
+    bar.SetLabelFormat("%+.0f")
+    bar.SetMaximumNumberOfColors(len(levels))
+    bar.SetPosition(*position)
+    bar.SetPosition2(*size)
+    bar.SetBarRatio(0.35)
+    bar.UnconstrainedFontSizeOn()
+    for text in (bar.GetTitleTextProperty(), bar.GetLabelTextProperty()):
+        text.SetColor(1.0, 1.0, 1.0)
+        text.SetFontSize(font_size)
+        text.BoldOff()
+        text.ItalicOff()
+        text.ShadowOff()
+    bar.SetTextPositionToPrecedeScalarBar()
+    plotter.add_actor(bar, reset_camera=False, name="signed_colorbar")
+
+
 def image_panels(panels: list[tuple[str, np.ndarray]], *, columns: int, footer: str | None = None,
-                 footer_panel: int = -1, off_screen: bool = True) -> pv.Plotter:
+                 footer_panel: int = -1, strip: int = 0, off_screen: bool = True) -> pv.Plotter:
     """A plotter with one titled image per subplot, row-major, all the size of the first.
 
     Parameters
@@ -130,7 +221,12 @@ def image_panels(panels: list[tuple[str, np.ndarray]], *, columns: int, footer: 
         Images (H, W, 3) uint8, all the size of the first.
     columns : int, keyword-only
     footer : str, optional, keyword-only
-        Written at the bottom of panel ``footer_panel`` (default: the last).
+        Written at the bottom of panel ``footer_panel``, or in the strip if there is one.
+    footer_panel : int, keyword-only
+        Index of the panel that carries the footer (default -1, the last).
+    strip : int, keyword-only
+        Height in pixels of a strip under the panels, across the whole width (0: none);
+        it is the active renderer of the returned plotter, for a colour bar or notes.
     off_screen : bool, keyword-only
 
     Returns
@@ -148,14 +244,27 @@ def image_panels(panels: list[tuple[str, np.ndarray]], *, columns: int, footer: 
     """
     rows = -(-len(panels) // columns)
     height, width = panels[0][1].shape[:2]
-    plotter = pv.Plotter(off_screen=off_screen, shape=(rows, columns), window_size=(columns * width, rows * height),
-                         border=False, lighting="none")
+    strip = int(strip)
+    if strip < 0:
+        raise ValueError(f"strip must be a height in pixels >= 0, got {strip}")
+    if strip:
+        plotter = pv.Plotter(off_screen=off_screen, shape=(rows + 1, columns), row_weights=[height] * rows + [strip],
+                             groups=[(rows, np.s_[:])], window_size=(columns * width, rows * height + strip),
+                             border=False, lighting="none")
+    else:
+        plotter = pv.Plotter(off_screen=off_screen, shape=(rows, columns),
+                             window_size=(columns * width, rows * height), border=False, lighting="none")
     plotter.render_window.SetMultiSamples(0)
     for index, (title, image) in enumerate(panels):
         plotter.subplot(index // columns, index % columns)
         plotter.set_background("black")
         add_image(plotter, image, title)
-    if footer:
+    if strip:
+        plotter.subplot(rows, 0)
+        plotter.set_background("black")
+        if footer:
+            plotter.add_text(footer, position=(int(0.55 * columns * width), 4), font_size=8, color="white")
+    elif footer:
         index = footer_panel % len(panels)
         plotter.subplot(index // columns, index % columns)
         plotter.add_text(footer, position="lower_left", font_size=8, color="white")

@@ -176,9 +176,17 @@ class ShadowComparison:
     def error_image(self, method: str) -> np.ndarray:
         """(H, W, 3) uint8 map of ``method``'s mask against the ground truth (counted pixels).
 
-        Red: shadowed but lit in truth (false shadow); blue: lit but shadowed in truth
-        (missed shadow, a leak); dark grey: rightly shadowed; light grey: rightly lit;
-        olive: no light to shadow (not decidable for any light); black: not covered.
+        Parameters
+        ----------
+        method : str
+            One of the compared methods (a key of ``masks``).
+
+        Returns
+        -------
+        numpy.ndarray of uint8, shape (H, W, 3)
+            Red: shadowed but lit in truth (false shadow); blue: lit but shadowed in truth
+            (missed shadow, a leak); dark grey: rightly shadowed; light grey: rightly lit;
+            olive: no light to shadow (not decidable for any light); black: not covered.
         """
         if method not in self.masks:
             raise ValueError(f"method must be one of {sorted(self.masks)}, got {method!r}")

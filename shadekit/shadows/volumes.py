@@ -312,6 +312,7 @@ class ShadowVolume:
 
     @property
     def n_triangles(self) -> int:
+        """Number of triangles in the volume (caps and sides)."""
         return len(self.triangles)
 
     def to_polydata(self, *, caps: bool = True, camera_position=None) -> pv.PolyData:

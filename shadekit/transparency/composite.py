@@ -213,6 +213,13 @@ def painter_keys(scene: Scene, layers: LayeredFragments) -> np.ndarray:
     "parametric centre" mode; the centroid of the source face, also for triangles
     clipping split). Larger is farther; a parallel camera sorts the same way.
 
+    Parameters
+    ----------
+    scene : Scene
+        Its camera and surfaces.
+    layers : LayeredFragments
+        Every fragment of every pixel (:func:`shadekit.raster.rasterize_layers`).
+
     Returns
     -------
     numpy.ndarray, shape (L, H, W)
