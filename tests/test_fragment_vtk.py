@@ -50,7 +50,7 @@ def test_phong_matches_vtk_on_the_bunny(name):
     result = agreement(scene)
     assert result["pixels"] > 5000
     assert result["highlight"] > 0.05 and result["peak"] < 1
-    assert result["within_1"] >= 0.999, result  # measured: spot 1.0 (max 1), bunny 0.99992 (max 3, one pixel)
+    assert result["within_1"] >= 0.999, result  # measured (framed to 80 %): spot and bunny 1.0, max 1
 
 
 def test_back_faces_are_lit_like_vtk():
