@@ -37,16 +37,13 @@ import csv
 import functools
 import json
 import math
-import os
-import platform
-import sys
-import time
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 
 import numpy as np
 import pyvista as pv
 
+from shadekit.bench.records import Progress, SweepRun, as_count, json_safe, machine, runs_from_json, time_calls
 from shadekit.geometry.camera import pixel_ray_ends
 from shadekit.lighting import illuminate, view_vectors
 from shadekit.scene import Camera, Material, PointLight, Scene, Surface
@@ -218,8 +215,8 @@ def ellipsoid_mesh(n_lat: int, ellipsoid: Ellipsoid = Ellipsoid(), *, n_lon: int
     >>> bool(np.allclose(((mesh.points / e.semi_axes) ** 2).sum(axis=1), 1))
     True
     """
-    n_lat = _as_count(n_lat, "n_lat", minimum=2)
-    n_lon = 2 * n_lat if n_lon is None else _as_count(n_lon, "n_lon", minimum=3)
+    n_lat = as_count(n_lat, "n_lat", minimum=2)
+    n_lon = 2 * n_lat if n_lon is None else as_count(n_lon, "n_lon", minimum=3)
     if not isinstance(ellipsoid, Ellipsoid):
         raise TypeError(f"ellipsoid must be an Ellipsoid, got {type(ellipsoid).__name__}")
     polar = np.pi * np.arange(1, n_lat) / n_lat
@@ -539,7 +536,7 @@ def measure_errors(rgb, coverage, reference: ReferenceImage) -> dict:
 # ----------------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
-class AccuracyRun:
+class AccuracyRun(SweepRun):
     """One tessellation level rendered with one model: its errors and its time.
 
     Attributes
@@ -585,10 +582,6 @@ class AccuracyRun:
     time_min_s: float
     times_s: tuple[float, ...]
     first_call_s: float
-
-    def as_row(self) -> dict:
-        """A flat dict for CSV: ``times_s`` joined with ``;``."""
-        return _csv_row(self)
 
 
 @dataclass(frozen=True, eq=False)
@@ -640,7 +633,7 @@ class AccuracySweep:
         """
         path = Path(path)
         document = json.loads(path.read_text())
-        return cls(runs=_runs_from_json(document["runs"], AccuracyRun), size=tuple(document["scene"]["size"]), repeats=int(document["repeats"]),
+        return cls(runs=runs_from_json(document["runs"], AccuracyRun), size=tuple(document["scene"]["size"]), repeats=int(document["repeats"]),
                    metadata=document, json_path=path)
 
     def of(self, model: str) -> list[AccuracyRun]:
@@ -669,103 +662,9 @@ class AccuracySweep:
         return "\n".join(lines)
 
 
-class _Progress:
-    """A plain text progress bar on a stream (stderr): ``[#####.....] 5/10 label  3.2 s``."""
-
-    def __init__(self, total: int, *, stream=None, enabled: bool = True, width: int = 28):
-        self.total, self.done, self.width = total, 0, width
-        self.stream = sys.stderr if stream is None else stream
-        self.enabled = enabled
-        self.start = time.perf_counter()
-        self._last_length = 0
-
-    def update(self, label: str) -> None:
-        """Count one step done and redraw with ``label``."""
-        self.done += 1
-        if not self.enabled:
-            return
-        filled = int(round(self.width * self.done / self.total))
-        text = (f"accuracy [{'#' * filled}{'.' * (self.width - filled)}] {self.done}/{self.total} "
-                f"{label}  {time.perf_counter() - self.start:.1f} s")
-        padding = " " * max(0, self._last_length - len(text))
-        self._last_length = len(text)
-        self.stream.write("\r" + text + padding)
-        if self.done == self.total:
-            self.stream.write("\n")
-        self.stream.flush()
-
-
-def _as_count(value, name: str, *, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise TypeError(f"{name} must be an int, got {value!r}")
-    if value < minimum:
-        raise ValueError(f"{name} must be >= {minimum}, got {value!r}")
-    return int(value)
-
-
-def _time_calls(calls: dict, repeats: int, bar: _Progress, label: str) -> dict:
-    """Per named call: the last result, the first call's duration and ``repeats`` timed calls.
-
-    The first call of each is made (and kept apart, it holds numba's compile) before
-    any timed call; the timed calls then go round the names in turn, so a burst of load
-    from other processes falls on every contender of the level alike.
-    """
-    results, first, times = {}, {}, {name: [] for name in calls}
-    for name, call in calls.items():
-        start = time.perf_counter()
-        results[name] = call()
-        first[name] = time.perf_counter() - start
-        bar.update(f"{label} {name} first call")
-    for repeat in range(repeats):
-        for name, call in calls.items():
-            start = time.perf_counter()
-            results[name] = call()
-            times[name].append(time.perf_counter() - start)
-            bar.update(f"{label} {name} {repeat + 1}/{repeats}")
-    return {name: (results[name], first[name], times[name]) for name in calls}
-
-
-def _time_renders(scene: Scene, models, repeats: int, bar: _Progress, label: str) -> dict:
-    """:func:`_time_calls` of ``render(scene, model)`` for each model."""
-    return _time_calls({model: (lambda model=model: render(scene, model)) for model in models}, repeats, bar, label)
-
-
-def _csv_row(run) -> dict:
-    """A run record as a flat dict for CSV: ``times_s`` joined with ``;``."""
-    row = asdict(run)
-    row["times_s"] = ";".join(f"{t:.6g}" for t in run.times_s)
-    return row
-
-
-def _runs_from_json(entries, run_type) -> tuple:
-    """Run records back from their JSON form (null -> NaN, lists -> tuples)."""
-    names = {f.name for f in fields(run_type)}
-    runs = []
-    for entry in entries:
-        values = {key: (math.nan if entry[key] is None else entry[key]) for key in names}
-        values["times_s"] = tuple(values["times_s"])
-        runs.append(run_type(**values))
-    return tuple(runs)
-
-
-def _json_safe(value):
-    """NaN (a run with no compared pixels) as JSON null, tuples as lists; strict JSON."""
-    if isinstance(value, dict):
-        return {key: _json_safe(item) for key, item in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_json_safe(item) for item in value]
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
-def _machine() -> dict:
-    import numba  # noqa: PLC0415
-
-    return {"platform": platform.platform(), "processor": platform.processor() or platform.machine(),
-            "cpu_count": os.cpu_count(), "numba_threads": int(numba.get_num_threads()),
-            "load_average_1min": os.getloadavg()[0] if hasattr(os, "getloadavg") else None,
-            "python": platform.python_version(), "numpy": np.__version__, "numba": numba.__version__}
+def _time_renders(scene: Scene, models, repeats: int, bar: Progress, label: str) -> dict:
+    """:func:`time_calls` of ``render(scene, model)`` for each model."""
+    return time_calls({model: (lambda model=model: render(scene, model)) for model in models}, repeats, bar, label)
 
 
 def run_accuracy_sweep(out_dir, *, levels=DEFAULT_LEVELS, size: tuple[int, int] = DEFAULT_SIZE,
@@ -822,7 +721,7 @@ def run_accuracy_sweep(out_dir, *, levels=DEFAULT_LEVELS, size: tuple[int, int] 
     """
     if isinstance(levels, (int, np.integer)):
         raise TypeError(f"levels must be a sequence of ints, got {levels!r}")
-    levels = tuple(_as_count(level, "levels[...]", minimum=2) for level in levels)
+    levels = tuple(as_count(level, "levels[...]", minimum=2) for level in levels)
     if not levels:
         raise ValueError("levels must hold at least one tessellation level, got none")
     models = (models,) if isinstance(models, str) else tuple(models)
@@ -831,7 +730,7 @@ def run_accuracy_sweep(out_dir, *, levels=DEFAULT_LEVELS, size: tuple[int, int] 
     for model in models:
         if model not in MODELS:
             raise ValueError(f"models must be among {MODELS}, got {model!r}")
-    repeats = _as_count(repeats, "repeats", minimum=1)
+    repeats = as_count(repeats, "repeats", minimum=1)
     for name, flag in (("progress", progress), ("figure", figure)):
         if not isinstance(flag, bool):
             raise TypeError(f"{name} must be a bool, got {flag!r}")
@@ -839,7 +738,7 @@ def run_accuracy_sweep(out_dir, *, levels=DEFAULT_LEVELS, size: tuple[int, int] 
     if out is not None and out.exists() and not out.is_dir():
         raise ValueError(f"out_dir must be a directory, got the file {str(out)!r}")
 
-    bar = _Progress(1 + len(levels) * len(models) * (1 + repeats), stream=stream, enabled=progress)
+    bar = Progress(1 + len(levels) * len(models) * (1 + repeats), stream=stream, enabled=progress)
     reference_scene = accuracy_scene(levels[0], size=size, ellipsoid=ellipsoid)  # validates size
     warm_up = accuracy_scene(4, size=(32, 24), ellipsoid=ellipsoid)
     for model in models:  # numba's compile or cache load, before anything is timed
@@ -881,7 +780,7 @@ def run_accuracy_sweep(out_dir, *, levels=DEFAULT_LEVELS, size: tuple[int, int] 
         },
         "reference_pixels": int(reference.coverage.sum()),
         "repeats": repeats,
-        "machine": _machine(),
+        "machine": machine(),
         "runs": [asdict(run) for run in runs],
     }
     csv_path = json_path = figure_path = None
@@ -893,7 +792,7 @@ def run_accuracy_sweep(out_dir, *, levels=DEFAULT_LEVELS, size: tuple[int, int] 
             writer.writeheader()
             for run in runs:
                 writer.writerow(run.as_row())
-        json_path.write_text(json.dumps(_json_safe(metadata), indent=2, allow_nan=False) + "\n")
+        json_path.write_text(json.dumps(json_safe(metadata), indent=2, allow_nan=False) + "\n")
     sweep = AccuracySweep(runs=tuple(runs), size=reference_scene.size, repeats=repeats, metadata=metadata,
                           csv_path=csv_path, json_path=json_path)
     if out is not None and figure:

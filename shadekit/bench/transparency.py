@@ -61,8 +61,8 @@ from pathlib import Path
 
 import numpy as np
 
-from shadekit.bench.accuracy import (ReferenceImage, _as_count, _csv_row, _json_safe, _machine, _Progress,
-                                     _runs_from_json, _time_calls, measure_errors)
+from shadekit.bench.accuracy import ReferenceImage, measure_errors
+from shadekit.bench.records import Progress, SweepRun, as_count, json_safe, machine, runs_from_json, time_calls
 from shadekit.lighting import illuminate
 from shadekit.scene import Scene
 from shadekit.transparency import render_transparent
@@ -291,7 +291,7 @@ def _traced_sphere_coverage(scene: Scene) -> np.ndarray:
 # ----------------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
-class TransparencyRun:
+class TransparencyRun(SweepRun):
     """One method at one tessellation level of one scene: its errors and its time.
 
     Attributes
@@ -342,10 +342,6 @@ class TransparencyRun:
     times_s: tuple[float, ...]
     first_call_s: float
 
-    def as_row(self) -> dict:
-        """A flat dict for CSV: ``times_s`` joined with ``;``."""
-        return _csv_row(self)
-
 
 @dataclass(frozen=True, eq=False)
 class TransparencySweep:
@@ -374,7 +370,7 @@ class TransparencySweep:
         """The sweep written to ``transparency.json`` (to redraw or compare)."""
         path = Path(path)
         document = json.loads(path.read_text())
-        return cls(runs=_runs_from_json(document["runs"], TransparencyRun), size=tuple(document["size"]), repeats=int(document["repeats"]),
+        return cls(runs=runs_from_json(document["runs"], TransparencyRun), size=tuple(document["size"]), repeats=int(document["repeats"]),
                    metadata=document, json_path=path)
 
     def of(self, method: str, scene: str = "glass_sphere") -> list[TransparencyRun]:
@@ -395,8 +391,8 @@ class TransparencySweep:
 
 
 def _time_methods(scene, methods, repeats, bar, label):
-    """:func:`shadekit.bench.accuracy._time_calls` of each method on ``scene``."""
-    return _time_calls({method: (lambda method=method: _CALLS[method](scene)) for method in methods},
+    """:func:`shadekit.bench.records.time_calls` of each method on ``scene``."""
+    return time_calls({method: (lambda method=method: _CALLS[method](scene)) for method in methods},
                        repeats, bar, label)
 
 
@@ -416,7 +412,7 @@ def _run(scene_name, method, level, triangles, errors, timing):
 def _levels(values, name, minimum):
     if isinstance(values, (int, np.integer)):
         raise TypeError(f"{name} must be a sequence of ints, got {values!r}")
-    values = tuple(_as_count(v, f"{name}[...]", minimum=minimum) for v in values)
+    values = tuple(as_count(v, f"{name}[...]", minimum=minimum) for v in values)
     if not values:
         raise ValueError(f"{name} must hold at least one level, got none")
     return values
@@ -481,7 +477,7 @@ def run_transparency_sweep(out_dir, *, levels=DEFAULT_LEVELS, plane_levels=DEFAU
     """
     levels = _levels(levels, "levels", 8)
     plane_levels = _levels(plane_levels, "plane_levels", 1)
-    repeats = _as_count(repeats, "repeats", minimum=1)
+    repeats = as_count(repeats, "repeats", minimum=1)
     for name, flag in (("progress", progress), ("figure", figure)):
         if not isinstance(flag, bool):
             raise TypeError(f"{name} must be a bool, got {flag!r}")
@@ -492,7 +488,7 @@ def run_transparency_sweep(out_dir, *, levels=DEFAULT_LEVELS, plane_levels=DEFAU
     sphere_methods, plane_methods = ("ordered", "painter", "traced"), ("ordered", "painter")
     steps = 1 + len(levels) * (1 + len(sphere_methods) * (1 + repeats)) + len(plane_methods) * len(plane_levels) * (
         1 + repeats)
-    bar = _Progress(steps, stream=stream, enabled=progress)
+    bar = Progress(steps, stream=stream, enabled=progress)
     first_scene = glass_sphere(size=size, resolution=levels[0])  # validates size
     warm_up = glass_sphere(size=(24, 24), resolution=8)
     for method in sphere_methods:  # numba's compile or cache load, before anything is timed
@@ -570,7 +566,7 @@ def run_transparency_sweep(out_dir, *, levels=DEFAULT_LEVELS, plane_levels=DEFAU
             "delta_e_over_1": "share of compared pixels with CIEDE2000 > 1 (shadekit.bench.accuracy.delta_e_2000)",
             "time_s": f"median of {repeats} timed calls after one untimed first call; numba compile excluded",
         },
-        "machine": _machine(),
+        "machine": machine(),
         "runs": [asdict(run) for run in runs],
     }
     csv_path = json_path = figure_path = None
@@ -582,7 +578,7 @@ def run_transparency_sweep(out_dir, *, levels=DEFAULT_LEVELS, plane_levels=DEFAU
             writer.writeheader()
             for run in runs:
                 writer.writerow(run.as_row())
-        json_path.write_text(json.dumps(_json_safe(metadata), indent=2, allow_nan=False) + "\n")
+        json_path.write_text(json.dumps(json_safe(metadata), indent=2, allow_nan=False) + "\n")
     sweep = TransparencySweep(runs=tuple(runs), size=sphere_scene.size, repeats=repeats, metadata=metadata,
                               csv_path=csv_path, json_path=json_path)
     if out is not None and figure:
