@@ -46,7 +46,18 @@ class SweepRun:
 
     @classmethod
     def from_json(cls, entry: dict):
-        """The record back from its JSON form (null -> NaN, lists -> tuples)."""
+        """The record back from its JSON form (null -> NaN, lists -> tuples).
+
+        Parameters
+        ----------
+        entry : dict
+            One run as written to the sweep's JSON file.
+
+        Returns
+        -------
+        SweepRun
+            An instance of the class it is called on.
+        """
         values = {f.name: (math.nan if entry[f.name] is None else entry[f.name]) for f in fields(cls)}
         values["times_s"] = tuple(values["times_s"])
         return cls(**values)
