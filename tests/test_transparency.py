@@ -147,10 +147,10 @@ def test_opaque_scene_does_not_run_the_fragment_list_pass(monkeypatch):
 
     raster_bands = kernels.raster_bands
 
-    def nearest_only(mode, *args):
+    def nearest_only(first, stop, mode, *args):
         if mode != kernels.NEAREST:
             raise AssertionError("the fragment-list pass ran for an opaque scene")
-        return raster_bands(mode, *args)
+        return raster_bands(first, stop, mode, *args)
 
     monkeypatch.setattr(kernels, "raster_bands", nearest_only)
     frame = render(scene, "phong")

@@ -168,6 +168,44 @@ def _triangles_of(mesh: pv.DataSet):
     return np.asarray(work.points, dtype=float), triangles, source, given, polygons_split, surface
 
 
+def position_groups(columns: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Group equal rows: a stable lexsort of the columns, then runs of equal rows (O(n log n)).
+
+    Parameters
+    ----------
+    columns : (n, k) float
+        Rows to compare exactly (``-0.0`` equals ``0.0``).
+
+    Returns
+    -------
+    group : (n,) int64
+        Each row's group, numbered by the group's first row in input order (0, 1, ...).
+    first : (g,) int64
+        The first row (input order) of each group, ascending.
+
+    Examples
+    --------
+    >>> group, first = position_groups(np.array([[1., 0, 0], [0, 0, 0], [1, 0, 0], [-0.0, 0, 0]]))
+    >>> group.tolist(), first.tolist()
+    ([0, 1, 0, 1], [0, 1])
+    """
+    columns = np.asarray(columns, dtype=np.float64) + 0.0  # -0.0 + 0.0 = 0.0: one key for both zeros
+    n = len(columns)
+    if n == 0:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    order = np.lexsort(columns.T[::-1])  # stable: within a group, input order
+    ordered = columns[order]
+    starts = np.ones(n, bool)
+    starts[1:] = (ordered[1:] != ordered[:-1]).any(axis=1)
+    first_sorted = order[starts]  # each group's first row, groups in key order
+    rank = np.empty(len(first_sorted), np.int64)
+    by_first = np.argsort(first_sorted, kind="stable")
+    rank[by_first] = np.arange(len(first_sorted))
+    group = np.empty(n, np.int64)
+    group[order] = rank[np.cumsum(starts) - 1]
+    return group, first_sorted[by_first]
+
+
 def weld_points(points: np.ndarray, triangles: np.ndarray, given_normals: np.ndarray | None = None):
     """Merge exactly coincident points (and, with given normals, only those whose normals agree).
 
@@ -188,13 +226,8 @@ def weld_points(points: np.ndarray, triangles: np.ndarray, given_normals: np.nda
     ([[0, 1, 2], [1, 2, 0]], 1, [0, 1, 2])
     """
     key = points if given_normals is None else np.hstack([points, given_normals])
-    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
-    # Keep the first occurrence's order so welded meshes stay recognisable.
-    order = np.argsort(first)
-    rank = np.empty_like(order)
-    rank[order] = np.arange(len(order))
-    new_index = rank[inverse.ravel()]
-    kept = first[order]
+    # Groups numbered by their first occurrence, so welded meshes stay recognisable.
+    new_index, kept = position_groups(key)
     normals = None if given_normals is None else given_normals[kept]
     return points[kept], new_index[triangles], normals, len(points) - len(kept), kept
 
@@ -235,9 +268,9 @@ def split_creases(triangles: np.ndarray, face_normals: np.ndarray, feature_angle
     ends = np.roll(triangles, -1, axis=1).ravel()
     start_corner = np.arange(3 * m)
     end_corner = (np.arange(3 * m) // 3) * 3 + (np.arange(3 * m) % 3 + 1) % 3
-    key_low, key_high = np.minimum(starts, ends), np.maximum(starts, ends)
-    order = np.lexsort((key_high, key_low))
-    same = (key_low[order][1:] == key_low[order][:-1]) & (key_high[order][1:] == key_high[order][:-1])
+    key = edge_keys(triangles, n_points)
+    order = np.argsort(key, kind="stable")
+    same = key[order][1:] == key[order][:-1]
     first, second = order[:-1][same], order[1:][same]
     cosine = np.einsum("ki,ki->k", face_normals[first // 3], face_normals[second // 3])
     smooth = cosine >= np.cos(np.radians(feature_angle)) - 1e-12
@@ -273,6 +306,20 @@ def split_creases(triangles: np.ndarray, face_normals: np.ndarray, feature_angle
     return index_of_fan[new_corner_vertex.ravel()].reshape(m, 3), sources
 
 
+def edge_keys(corners: np.ndarray, n_points: int) -> np.ndarray:
+    """Each triangle's three undirected edges as int64 keys ``low * n + high``: (3m,), edge k of face f at 3f + k.
+
+    Examples
+    --------
+    >>> edge_keys(np.array([[0, 1, 2]]), 3).tolist()
+    [1, 5, 2]
+    """
+    corners = np.asarray(corners, dtype=np.int64)
+    start = corners.ravel()
+    end = corners[:, [1, 2, 0]].ravel()
+    return np.minimum(start, end) * np.int64(n_points) + np.maximum(start, end)
+
+
 def boundary_edge_count(points: np.ndarray, triangles: np.ndarray) -> int:
     """Edges used by exactly one triangle, points identified by position.
 
@@ -281,11 +328,12 @@ def boundary_edge_count(points: np.ndarray, triangles: np.ndarray) -> int:
     >>> boundary_edge_count(np.eye(3), np.array([[0, 1, 2]]))
     3
     """
-    _, by_position = np.unique(points, axis=0, return_inverse=True)
-    corners = by_position.ravel()[triangles]
-    edges = np.sort(np.concatenate([corners[:, [0, 1]], corners[:, [1, 2]], corners[:, [2, 0]]]), axis=1)
-    _, counts = np.unique(edges, axis=0, return_counts=True)
-    return int(np.sum(counts == 1))
+    by_position, first = position_groups(points)
+    keys = np.sort(edge_keys(by_position[triangles], len(first)))
+    if len(keys) == 0:
+        return 0
+    starts = np.flatnonzero(np.concatenate([[True], keys[1:] != keys[:-1], [True]]))
+    return int(np.sum(np.diff(starts) == 1))
 
 
 def signed_volume(points: np.ndarray, triangles: np.ndarray) -> float:

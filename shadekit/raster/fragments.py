@@ -7,6 +7,7 @@ from functools import cached_property
 
 import numpy as np
 
+from shadekit._threads import run_chunks
 from shadekit.raster import kernels
 
 __all__ = ["Fragments", "LayeredFragments", "ScreenTriangles", "resolve", "resolve_barycentric"]
@@ -37,10 +38,11 @@ def resolve(screen: "ScreenTriangles", primitive, pixel, size, perspective_corre
     n = len(primitive)
     outputs = (np.empty((n if weights else 0, 3)), np.empty((n if screen_linear else 0, 3)), np.empty(n, np.bool_),
                np.empty(n, np.int64), np.empty(n, np.int64))
-    kernels.resolve(screen.window_x, screen.window_y, screen.inv_w, screen.triangles, screen.clip_slot_array,
-                    screen.clip_barycentric, screen.source_face_array, screen.face_offsets,
-                    _read_only_view(np.asarray(primitive, dtype=np.int64)), _read_only_view(pixel), width,
-                    height, perspective_correct, *outputs)
+    rows = (n + width - 1) // width  # rows of ``width`` fragments: whole image rows in a z-buffer
+    run_chunks(kernels.resolve, rows, screen.window_x, screen.window_y, screen.inv_w, screen.triangles,
+               screen.clip_slot_array, screen.clip_barycentric, screen.source_face_array, screen.face_offsets,
+               _read_only_view(np.asarray(primitive, dtype=np.int64)), _read_only_view(pixel), width, height,
+               perspective_correct, *outputs, grain=16)
     return outputs
 
 

@@ -22,7 +22,6 @@ Conventions shared by all kernels (OpenGL's, as Mesa's llvmpipe implements them)
 from __future__ import annotations
 
 import numpy as np
-from numba import prange
 
 from shadekit._jit import kernel
 
@@ -34,13 +33,13 @@ FILL_RULE = 1
 _HALF = SUBPIXEL // 2
 
 
-@kernel(inline=True)
+@kernel()
 def _edge(ax, ay, bx, by, px, py):
     """Twice the signed area of (a, b, p): > 0 when p is left of a -> b (y up). int64, exact."""
     return (bx - ax) * (py - ay) - (by - ay) * (px - ax)
 
 
-@kernel(inline=True)
+@kernel()
 def _owns_ties(dx, dy, fill_rule):
     """1 if a counter-clockwise edge with direction (dx, dy) owns pixel centres on it, else 0.
 
@@ -52,7 +51,7 @@ def _owns_ties(dx, dy, fill_rule):
     return 0
 
 
-@kernel(inline=True)
+@kernel()
 def _centre_range(lo, hi, n):
     """Indices k in [0, n) whose pixel centre ``SUBPIXEL * k + HALF`` lies in [lo, hi]."""
     first = (lo - _HALF + SUBPIXEL - 1) // SUBPIXEL
@@ -60,7 +59,7 @@ def _centre_range(lo, hi, n):
     return max(first, 0), min(last, n - 1)
 
 
-@kernel(inline=True)
+@kernel()
 def _triangle_setup(X, Y, a, b, c, width, height, fill_rule):
     """What every raster loop needs of one screen triangle.
 
@@ -82,7 +81,7 @@ def _triangle_setup(X, Y, a, b, c, width, height, fill_rule):
     return sign, tie_a, tie_b, tie_c, i0, i1, j0, j1, 1.0 / abs(area)
 
 
-@kernel(inline=True)
+@kernel()
 def _row_start(X, Y, a, b, c, sign, i0, j):
     """The three edge functions at pixel centre (i0, j) and their exact integer steps along the row."""
     py = SUBPIXEL * j + _HALF
@@ -94,7 +93,7 @@ def _row_start(X, Y, a, b, c, sign, i0, j):
             -sign * (Y[b] - Y[a]) * SUBPIXEL)
 
 
-@kernel(inline=True)
+@kernel()
 def _plane_distance(plane, point):
     return plane[0] * point[0] + plane[1] * point[1] + plane[2] * point[2] + plane[3] * point[3]
 
@@ -180,7 +179,7 @@ def clip_triangles(clip, triangles, candidates, planes, n_vertices):
     return new_clip[:n_new], sub_triangles[:n_sub], sub_source[:n_sub], sub_barycentric[:n_sub]
 
 
-@kernel(inline=True)
+@kernel()
 def _snap(cx, cy, cz, cw, width, height, limit):
     """Window coordinates snapped to 1 / SUBPIXEL, NDC depth and 1 / w of one clip-space vertex."""
     if cw > 0:  # vertices with w <= 0 are only used by triangles clipping replaces
@@ -190,7 +189,7 @@ def _snap(cx, cy, cz, cw, width, height, limit):
     return np.int64(0), np.int64(0), 0.0, 0.0
 
 
-@kernel(inline=True)
+@kernel()
 def _outcode(planes, cx, cy, cz, cw):
     code = 0
     for p in range(planes.shape[0]):
@@ -199,7 +198,7 @@ def _outcode(planes, cx, cy, cz, cw):
     return code
 
 
-@kernel(parallel=True)
+@kernel()
 def snap_vertices(clip, planes, width, height, limit):
     """Outcodes, snapped window coordinates, NDC depth and 1 / w of clip-space vertices.
 
@@ -224,14 +223,14 @@ def snap_vertices(clip, planes, width, height, limit):
     Y = np.empty(n, np.int64)
     z = np.empty(n)
     inv_w = np.empty(n)
-    for v in prange(n):
+    for v in range(n):
         outcode[v] = _outcode(planes, clip[v, 0], clip[v, 1], clip[v, 2], clip[v, 3])
         X[v], Y[v], z[v], inv_w[v] = _snap(clip[v, 0], clip[v, 1], clip[v, 2], clip[v, 3], width, height, limit)
     return outcode, X, Y, z, inv_w
 
 
-@kernel(parallel=True)
-def transform_vertices(points, matrix, planes, width, height, limit, outcode, X, Y, z, inv_w):
+@kernel()
+def transform_vertices(start, stop, points, matrix, planes, width, height, limit, outcode, X, Y, z, inv_w):
     """:func:`snap_vertices` of world points: the 4 x 4 clip matrix applied on the fly.
 
     Parameters
@@ -240,9 +239,11 @@ def transform_vertices(points, matrix, planes, width, height, limit, outcode, X,
     matrix : (4, 4) float64, world -> clip (projection @ view)
     outcode, X, Y, z, inv_w : (n,) outputs, as :func:`snap_vertices` returns them
         (allocated by the caller: numpy's allocations are reused, numba's fault in afresh)
+
+    Vertices ``start:stop`` (the kernels here run on index ranges, in parallel threads:
+    :func:`shadekit._threads.run_chunks`).
     """
-    n = points.shape[0]
-    for v in prange(n):
+    for v in range(start, stop):
         x, y, w_ = points[v, 0], points[v, 1], points[v, 2]
         cx = matrix[0, 0] * x + matrix[0, 1] * y + matrix[0, 2] * w_ + matrix[0, 3]
         cy = matrix[1, 0] * x + matrix[1, 1] * y + matrix[1, 2] * w_ + matrix[1, 3]
@@ -252,8 +253,8 @@ def transform_vertices(points, matrix, planes, width, height, limit, outcode, X,
         X[v], Y[v], z[v], inv_w[v] = _snap(cx, cy, cz, cw, width, height, limit)
 
 
-@kernel(parallel=True)
-def setup_triangles(X, Y, outcode, triangles, width, height, band_height, kind, first_band, last_band):
+@kernel()
+def setup_triangles(start, stop, X, Y, outcode, triangles, width, height, band_height, kind, first_band, last_band):
     """Classify every triangle and find the bands of rows whose pixel centres it may cover.
 
     Outputs (allocated by the caller)
@@ -264,8 +265,7 @@ def setup_triangles(X, Y, outcode, triangles, width, height, band_height, kind, 
         bounding box reaches; ``first > last`` when it covers no pixel centre (sub-pixel
         slivers, off screen, zero area, or kind != 0)
     """
-    m = triangles.shape[0]
-    for t in prange(m):
+    for t in range(start, stop):
         a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
         oa, ob, oc = outcode[a], outcode[b], outcode[c]
         first_band[t], last_band[t] = 0, -1
@@ -283,40 +283,29 @@ def setup_triangles(X, Y, outcode, triangles, width, height, band_height, kind, 
             first_band[t], last_band[t] = j0 // band_height, j1 // band_height
 
 
-@kernel(parallel=True)
-def bin_bands(first_band, last_band, n_bands, n_chunks):
+@kernel()
+def bin_bands(first_band, last_band, n_bands):
     """Group triangles by band, keeping the draw order within each band (which decides depth ties).
 
-    Chunks of consecutive triangles are counted and written in parallel; band-major,
-    chunk-minor offsets keep each band's triangles in input order.
+    A counting sort: count per band, prefix sum, write.
 
     Returns
     -------
     band_start : (n_bands + 1,) int64, band b's triangles are band_triangles[band_start[b]:band_start[b+1]]
     band_triangles : (total,) int64
     """
-    m = first_band.shape[0]
-    size = (m + n_chunks - 1) // n_chunks
-    counts = np.zeros((n_bands, n_chunks), np.int64)
-    for chunk in prange(n_chunks):
-        for t in range(chunk * size, min(m, (chunk + 1) * size)):
-            for band in range(first_band[t], last_band[t] + 1):
-                counts[band, chunk] += 1
-    starts = np.empty((n_bands, n_chunks), np.int64)
-    band_start = np.empty(n_bands + 1, np.int64)
-    total = 0
+    band_start = np.zeros(n_bands + 1, np.int64)
+    for t in range(first_band.shape[0]):
+        for band in range(first_band[t], last_band[t] + 1):
+            band_start[band + 1] += 1
     for band in range(n_bands):
-        band_start[band] = total
-        for chunk in range(n_chunks):
-            starts[band, chunk] = total
-            total += counts[band, chunk]
-    band_start[n_bands] = total
-    band_triangles = np.empty(total, np.int64)
-    for chunk in prange(n_chunks):
-        for t in range(chunk * size, min(m, (chunk + 1) * size)):
-            for band in range(first_band[t], last_band[t] + 1):
-                band_triangles[starts[band, chunk]] = t
-                starts[band, chunk] += 1
+        band_start[band + 1] += band_start[band]
+    fill = band_start[:-1].copy()
+    band_triangles = np.empty(band_start[n_bands], np.int64)
+    for t in range(first_band.shape[0]):
+        for band in range(first_band[t], last_band[t] + 1):
+            band_triangles[fill[band]] = t
+            fill[band] += 1
     return band_start, band_triangles
 
 
@@ -324,19 +313,19 @@ def bin_bands(first_band, last_band, n_bands, n_chunks):
 NEAREST, COUNT, WRITE = 0, 1, 2
 
 
-@kernel(inline=True)
+@kernel()
 def _in_front(z, other):
     """The depth rule, in one place: OpenGL's ``GL_LEQUAL`` (VTK's): of two fragments at
     equal depth, the one drawn later wins (is put in front)."""
     return z <= other
 
 
-@kernel(parallel=True)
-def raster_bands(mode, X, Y, Z, triangles, band_start, band_triangles, width, height, band_height, fill_rule,
-                 depth, primitive, count, offsets):
+@kernel()
+def raster_bands(first, stop, mode, X, Y, Z, triangles, band_start, band_triangles, width, height, band_height,
+                 fill_rule, depth, primitive, count, offsets):
     """The rasterizer's one loop (tinyrenderer's shape): bounding box, edge functions, fill rule, then per mode.
 
-    Bands of rows run in parallel; each band writes only its own rows. Per covered
+    Bands ``first:stop`` of rows; bands run in parallel threads, each writing only its own rows. Per covered
     pixel centre, by ``mode``:
 
     - ``NEAREST``: the depth test (:func:`_in_front`) into ``depth`` / ``primitive``
@@ -356,7 +345,7 @@ def raster_bands(mode, X, Y, Z, triangles, band_start, band_triangles, width, he
     depth : float64, primitive : int64, count : int64 buffers as above (unused ones may be empty)
     offsets : (H * W + 1,) int64 for WRITE (may be empty otherwise)
     """
-    for band in prange(len(band_start) - 1):
+    for band in range(first, stop):
         row_lo = band * band_height
         row_hi = min(height, row_lo + band_height) - 1
         if mode == NEAREST:
@@ -408,7 +397,7 @@ def raster_bands(mode, X, Y, Z, triangles, band_start, band_triangles, width, he
                     primitive[q + 1] = drawn
 
 
-@kernel(inline=True)
+@kernel()
 def _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t, px, py, perspective):
     """Barycentrics of pixel centre (px, py) in triangle t's *source* triangle, and its winding.
 
@@ -436,7 +425,7 @@ def _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t, px, 
     return w0, w1, w2, area > 0
 
 
-@kernel(inline=True)
+@kernel()
 def _owner(offsets, index):
     """The range ``offsets[k]:offsets[k+1]`` holding ``index``: a scan for a few surfaces, else a bisection."""
     n = offsets.shape[0] - 1
@@ -448,8 +437,8 @@ def _owner(offsets, index):
     return np.searchsorted(offsets, index, side="right") - 1
 
 
-@kernel(parallel=True)
-def resolve(X, Y, inv_w, triangles, clip_slot, clip_barycentric, source, face_offsets, primitive, pixel, width,
+@kernel()
+def resolve(first, stop, X, Y, inv_w, triangles, clip_slot, clip_barycentric, source, face_offsets, primitive, pixel, width,
             height, perspective, barycentric, linear, front, surface_id, face_id):
     """What each fragment is: its facing, surface and face, and (when asked) its barycentrics in its *source* face.
 
@@ -460,6 +449,7 @@ def resolve(X, Y, inv_w, triangles, clip_slot, clip_barycentric, source, face_of
     weights back to its source triangle (:func:`_source_weights`). Serves the z-buffer
     (``pixel`` empty: fragment f is pixel f, row-major, row 0 at the top; uncovered
     where ``primitive < 0``) and the flat fragment lists (``pixel[f]`` its pixel).
+    Rows ``first:stop`` of ``width`` fragments each (run in parallel threads).
 
     Parameters
     ----------
@@ -480,8 +470,7 @@ def resolve(X, Y, inv_w, triangles, clip_slot, clip_barycentric, source, face_of
     weights = barycentric.shape[0] > 0
     screen_linear = linear.shape[0] > 0
     listed = pixel.shape[0] > 0
-    rows = n // width if not listed else (n + width - 1) // width
-    for row in prange(rows):  # a row of pixels (z-buffer) or of ``width`` consecutive fragments (lists)
+    for row in range(first, stop):  # a row of pixels (z-buffer) or of ``width`` consecutive fragments (lists)
         for f in range(row * width, min(n, (row + 1) * width)):
             t = primitive[f]
             if t < 0:

@@ -25,9 +25,9 @@ an ordinary ``Fragments``, are built on demand.
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 
+from shadekit._threads import run_chunks
 from shadekit.raster import kernels
 from shadekit.raster.fragments import NONE as _NONE, Fragments, LayeredFragments, ScreenTriangles
 from shadekit.raster.fragments import resolve as _resolve, resolve_barycentric
@@ -37,8 +37,10 @@ from shadekit.scene import Scene
 __all__ = ["rasterize", "rasterize_layers", "rasterize_with_weights", "list_barycentric", "screen_linear_weights",
            "project", "BAND_HEIGHT"]
 
-#: Rows per parallel work item of the raster loop.
+#: Rows per band of the raster loop (bands run in parallel threads).
 BAND_HEIGHT = 16
+#: Vertices or triangles below which a kernel runs in one call rather than in chunks.
+GRAIN = 20_000
 #: The guard band: |x|, |y| up to this many pixels beyond the viewport are kept
 #: without clipping (keeps int64 edge functions exact: 2^20 px * 256 squared < 2^63).
 GUARD_PIXELS = 2 ** 19
@@ -90,11 +92,6 @@ def _clip_matrix(scene: Scene) -> np.ndarray:
                                 dtype=np.float64)
 
 
-def _chunks() -> int:
-    """Work items of the parallel binning: a few per thread, so uneven chunks balance."""
-    return 4 * max(1, numba.get_num_threads())
-
-
 def _screen_triangles(scene: Scene) -> tuple[ScreenTriangles, np.ndarray, np.ndarray]:
     """Project, classify, clip and snap every triangle; bin the drawn ones by band of rows.
 
@@ -109,9 +106,11 @@ def _screen_triangles(scene: Scene) -> tuple[ScreenTriangles, np.ndarray, np.nda
     n, m = len(points), len(triangles)
     outcode, X, Y = np.empty(n, np.int64), np.empty(n, np.int64), np.empty(n, np.int64)
     z, inv_w = np.empty(n), np.empty(n)
-    kernels.transform_vertices(points, _clip_matrix(scene), planes, width, height, limit, outcode, X, Y, z, inv_w)
+    run_chunks(kernels.transform_vertices, n, points, _clip_matrix(scene), planes, width, height, limit, outcode, X, Y,
+               z, inv_w, grain=GRAIN)
     kind, first_band, last_band = np.empty(m, np.int8), np.empty(m, np.int64), np.empty(m, np.int64)
-    kernels.setup_triangles(X, Y, outcode, triangles, width, height, BAND_HEIGHT, kind, first_band, last_band)
+    run_chunks(kernels.setup_triangles, m, X, Y, outcode, triangles, width, height, BAND_HEIGHT, kind, first_band,
+               last_band, grain=GRAIN)
     crossing = np.flatnonzero(kind != 0)
     if not crossing.size:  # the common case: nothing to drop or clip; empty arrays say so
         draw, source = triangles, _NONE
@@ -136,8 +135,9 @@ def _screen_triangles(scene: Scene) -> tuple[ScreenTriangles, np.ndarray, np.nda
         no_codes = np.zeros(len(X), np.int64)  # every drawn corner is inside now
         kind, first_band, last_band = np.empty(len(draw), np.int8), np.empty(len(draw), np.int64), np.empty(
             len(draw), np.int64)
-        kernels.setup_triangles(X, Y, no_codes, draw, width, height, BAND_HEIGHT, kind, first_band, last_band)
-    band_start, band_triangles = kernels.bin_bands(first_band, last_band, n_bands, _chunks())
+        run_chunks(kernels.setup_triangles, len(draw), X, Y, no_codes, draw, width, height, BAND_HEIGHT, kind,
+                   first_band, last_band, grain=GRAIN)
+    band_start, band_triangles = kernels.bin_bands(first_band, last_band, n_bands)
     screen = ScreenTriangles(
         window_x=X, window_y=Y, depth=z, inv_w=inv_w, triangles=draw, source_face_array=source,
         clip_slot_array=clip_slot, clip_barycentric=np.ascontiguousarray(sub_barycentric),
@@ -160,9 +160,9 @@ def rasterize_with_weights(scene: Scene, *, perspective_correct: bool = True, sc
     screen, band_start, band_triangles = _screen_triangles(scene)
     depth = np.empty(height * width)
     primitive = np.empty(height * width, np.int64)
-    kernels.raster_bands(kernels.NEAREST, screen.window_x, screen.window_y, screen.depth, screen.triangles,
-                         band_start, band_triangles, width, height, BAND_HEIGHT, kernels.FILL_RULE, depth, primitive,
-                         _UNUSED, _UNUSED)
+    run_chunks(kernels.raster_bands, len(band_start) - 1, kernels.NEAREST, screen.window_x, screen.window_y,
+               screen.depth, screen.triangles, band_start, band_triangles, width, height, BAND_HEIGHT,
+               kernels.FILL_RULE, depth, primitive, _UNUSED, _UNUSED)
     barycentric, linear, front, surface_id, face_id = _resolve(screen, primitive, _NONE, scene.size,
                                                                perspective_correct, screen_linear, weights)
     image = (height, width)
@@ -287,13 +287,14 @@ def rasterize_layers(scene: Scene, *, perspective_correct: bool = True) -> Layer
     args = (screen.window_x, screen.window_y, screen.depth, screen.triangles, band_start, band_triangles,
             width, height, BAND_HEIGHT, kernels.FILL_RULE)
     count = np.zeros(height * width, np.int64)
-    kernels.raster_bands(kernels.COUNT, *args, np.zeros(0), _UNUSED, count, _UNUSED)
+    n_bands = len(band_start) - 1
+    run_chunks(kernels.raster_bands, n_bands, kernels.COUNT, *args, np.zeros(0), _UNUSED, count, _UNUSED)
     offsets = np.zeros(height * width + 1, np.int64)
     np.cumsum(count, out=offsets[1:])
     depth = np.full(offsets[-1], np.inf)
     primitive = np.full(offsets[-1], -1, np.int64)
     fill = offsets[:-1].copy()  # the next free slot of each pixel's list
-    kernels.raster_bands(kernels.WRITE, *args, depth, primitive, fill, offsets)
+    run_chunks(kernels.raster_bands, n_bands, kernels.WRITE, *args, depth, primitive, fill, offsets)
     pixel = np.repeat(np.arange(height * width, dtype=np.int64), count)
     barycentric, _, front, surface_id, face_id = _resolve(screen, primitive, pixel, (width, height),
                                                           perspective_correct, False)

@@ -31,6 +31,7 @@ import numpy as np
 import pyvista as pv
 
 from shadekit import fields
+from shadekit._threads import run_chunks
 from shadekit._validate import as_choice
 from shadekit.plan import plan as make_plan
 from shadekit.raster import Fragments, LayeredFragments
@@ -213,6 +214,8 @@ def _viewer(camera) -> tuple[np.ndarray, bool]:
 
 
 _NO_WEIGHTS = _frozen(np.zeros((0, 0)), np.float64)
+#: Fragments or samples below which a kernel runs in one call rather than in parallel chunks.
+GRAIN = 20_000
 _NO_BARYCENTRIC = _frozen(np.zeros((0, 3)), np.float64)
 
 
@@ -296,20 +299,23 @@ def shade_arrays(scene: Scene, model: str, surface_id, face_id, front_facing, ba
                        face_offsets)
         else:
             samples = (points, vertex_normals, _frozen(geometry.point_offsets, np.int64))
-        need_front, need_back = kernels.mark_samples(code, surface_id, face_id, front_facing, face_offsets,
-                                                     triangles, len(samples[0]))
+        n_samples = len(samples[0])
+        need_front = np.zeros(n_samples, np.uint8)
+        need_back = np.zeros(n_samples if code == kernels.GOURAUD else 0, np.uint8)
+        run_chunks(kernels.mark_samples, n, code, surface_id, face_id, front_facing, face_offsets, triangles,
+                   need_front, need_back, grain=GRAIN)
         kind, vector, _, coefficients, clamp = lights
         _, _, _, shininess, blinn, flags = materials
         front_weights = np.empty((len(need_front), 2 * n_lights))
         back_weights = np.empty((len(need_back), 2 * n_lights))
-        kernels.light_samples(_frozen(need_front, np.uint8), _frozen(need_back, np.uint8), *samples,
-                              code == kernels.FLAT, view, from_eye, kind, vector, coefficients, clamp, shininess, blinn,
-                              flags, front_weights, back_weights)
+        run_chunks(kernels.light_samples, n_samples, _frozen(need_front, np.uint8), _frozen(need_back, np.uint8),
+                   *samples, code == kernels.FLAT, view, from_eye, kind, vector, coefficients, clamp, shininess, blinn,
+                   flags, front_weights, back_weights, grain=GRAIN)
         front_weights, back_weights = _frozen(front_weights, np.float64), _frozen(back_weights, np.float64)
     outputs = tuple(np.empty((n, 3)) for _ in range(4))  # rgb, ambient, diffuse, specular
-    kernels.shade_samples(code, surface_id, face_id, front_facing, position_weights, weights, visibility,
-                          face_offsets, triangles, points, vertex_normals, front_weights, back_weights, view,
-                          from_eye, *lights, *materials, _frozen(scene.background, np.float64), *outputs)
+    run_chunks(kernels.shade_samples, n, code, surface_id, face_id, front_facing, position_weights, weights,
+               visibility, face_offsets, triangles, points, vertex_normals, front_weights, back_weights, view,
+               from_eye, *lights, *materials, _frozen(scene.background, np.float64), *outputs, grain=GRAIN)
     return outputs
 
 
@@ -452,11 +458,10 @@ def _scanline_gouraud(scene: Scene, fragments: Fragments, *, plan=None) -> Frame
     surface_id = np.where(used, surface_of_face, -1)
     face_id = np.where(used, vertex_face - geometry.face_offsets[np.maximum(surface_of_face, 0)], -1)
     n = fragments.face_id.size
-    needs = kernels.mark_samples(kernels.GOURAUD, _frozen(fragments.surface_id.reshape(n), np.int64),
-                                 _frozen(fragments.face_id.reshape(n), np.int64),
-                                 _frozen(fragments.front_facing.reshape(n), np.bool_),
-                                 _frozen(geometry.face_offsets, np.int64), _frozen(geometry.triangles, np.int64),
-                                 n_points)
+    needs = np.zeros(n_points, np.uint8), np.zeros(n_points, np.uint8)
+    run_chunks(kernels.mark_samples, n, kernels.GOURAUD, _frozen(fragments.surface_id.reshape(n), np.int64),
+               _frozen(fragments.face_id.reshape(n), np.int64), _frozen(fragments.front_facing.reshape(n), np.bool_),
+               _frozen(geometry.face_offsets, np.int64), _frozen(geometry.triangles, np.int64), *needs, grain=GRAIN)
     sides = []
     for front, need in zip((True, False), needs):
         seen = used & (need != 0)  # only the vertices of faces that own a pixel, on the side they show

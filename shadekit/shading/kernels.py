@@ -31,9 +31,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import prange
 
 from shadekit._jit import kernel
+from shadekit._threads import run_chunks
 from shadekit.lighting.model import SPECULAR_CUTOFF
 
 __all__ = ["FLAT", "GOURAUD", "PHONG", "MODEL_CODES", "illuminate_samples", "light_samples", "mark_samples",
@@ -142,13 +142,13 @@ def pack_materials(materials, ambient, terms) -> tuple[np.ndarray, ...]:
             np.array(flags, np.bool_).reshape(-1, 3))
 
 
-@kernel(inline=True)
+@kernel()
 def _clamped_dot(ax, ay, az, bx, by, bz):
     d = ax * bx + ay * by + az * bz
     return min(max(d, -1.0), 1.0)
 
 
-@kernel(inline=True)
+@kernel()
 def _power(cosine, shininess):
     """``cosine ** shininess`` for cosine in [0, 1] with the cutoff; ``0 ** 0 = 1``."""
     if shininess == 0.0:
@@ -159,7 +159,7 @@ def _power(cosine, shininess):
     return math.exp(exponent) if exponent > _LOG_CUTOFF else 0.0
 
 
-@kernel(inline=True)
+@kernel()
 def _view(px, py, pz, view, view_from_eye):
     """V at a point: ``normalize(eye - P)``, or the constant V of a viewer at infinity; 0 where undefined."""
     if not view_from_eye:
@@ -171,7 +171,7 @@ def _view(px, py, pz, view, view_from_eye):
     return 0.0, 0.0, 0.0
 
 
-@kernel(inline=True)
+@kernel()
 def _light_weights(px, py, pz, nx, ny, nz, vx, vy, vz, li, kind, vector, coefficients, clamp, shininess, blinn,
                    want_diffuse, want_specular, want_attenuation):
     """The course's model for one light at one sample: ``(fat max(N·L, 0), fat lum (R·V)^n)``.
@@ -217,7 +217,6 @@ def _light_weights(px, py, pz, nx, ny, nz, vx, vy, vz, li, kind, vector, coeffic
     return diffuse, specular
 
 
-@kernel(parallel=True)
 def illuminate_samples(points, normals, view, view_from_eye, kind, vector, radiance, coefficients, clamp,
                        ambient_rgb, kd, ks, shininess, blinn, flags):
     """Ambient, diffuse and specular terms at each sample, summed over lights (one material).
@@ -235,12 +234,29 @@ def illuminate_samples(points, normals, view, view_from_eye, kind, vector, radia
     Returns
     -------
     ambient, diffuse, specular : (k, 3) float64
+
+    Examples
+    --------
+    >>> from shadekit.scene import DirectionalLight, Material
+    >>> ambient, diffuse, specular = illuminate_samples(
+    ...     np.zeros((1, 3)), np.array([[0.0, 0, 1]]), np.array([0.0, 0, 1]), False,
+    ...     *pack_lights([DirectionalLight((0, 0, 1))]), *pack_material(Material(ka=0.1, kd=0.5, ks=0.0), (1, 1, 1), None))
+    >>> diffuse.tolist()
+    [[0.5, 0.5, 0.5]]
     """
-    n = points.shape[0]
-    ambient = np.empty((n, 3))
-    diffuse = np.zeros((n, 3))
-    specular = np.zeros((n, 3))
-    for s in prange(n):
+    n = len(points)
+    outputs = np.empty((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))
+    run_chunks(_illuminate_chunk, n, np.ascontiguousarray(points, np.float64), np.ascontiguousarray(normals, np.float64),
+               np.ascontiguousarray(view, np.float64), bool(view_from_eye), kind, vector, radiance, coefficients, clamp,
+               ambient_rgb, kd, ks, float(shininess), bool(blinn), flags, *outputs, grain=20_000)
+    return outputs
+
+
+@kernel()
+def _illuminate_chunk(start, stop, points, normals, view, view_from_eye, kind, vector, radiance, coefficients, clamp,
+                      ambient_rgb, kd, ks, shininess, blinn, flags, ambient, diffuse, specular):
+    """:func:`illuminate_samples` on samples ``start:stop``."""
+    for s in range(start, stop):
         for c in range(3):
             ambient[s, c] = ambient_rgb[c]
         if not (flags[0] or flags[1]):
@@ -253,11 +269,10 @@ def illuminate_samples(points, normals, view, view_from_eye, kind, vector, radia
             for c in range(3):
                 diffuse[s, c] += dw * (radiance[li, c] * kd[c])
                 specular[s, c] += sw * (radiance[li, c] * ks[c])
-    return ambient, diffuse, specular
 
 
-@kernel(parallel=True)
-def mark_samples(model, surface_id, face_id, front, face_offsets, triangles, n_samples):
+@kernel()
+def mark_samples(start, stop, model, surface_id, face_id, front, face_offsets, triangles, need_front, need_back):
     """Which samples the model must light for these fragments: faces (flat) or vertices (Gouraud).
 
     Parameters
@@ -266,18 +281,15 @@ def mark_samples(model, surface_id, face_id, front, face_offsets, triangles, n_s
     surface_id, face_id : (n,) int64, each fragment's surface and face in it (-1: none)
     front : (n,) bool, front-facing on screen
     face_offsets : (S + 1,) int64; triangles : (m, 3) int64 scene-wide
-    n_samples : int, faces (flat) or vertices (Gouraud) of the scene
 
-    Returns
-    -------
-    need_front, need_back : (n_samples,) uint8
+    Outputs (zeros from the caller)
+    -------------------------------
+    need_front, need_back : (k,) uint8, k the scene's faces (flat) or vertices (Gouraud)
         1 where the sample is lit as it is / with its normal negated (Gouraud's
-        back-facing triangles; always 0 for flat, whose two-sided rule is decided
-        per face at its centroid).
+        back-facing triangles; empty for flat, whose two-sided rule is decided per
+        face at its centroid). Fragments ``start:stop``.
     """
-    need_front = np.zeros(n_samples, np.uint8)
-    need_back = np.zeros(n_samples if model == GOURAUD else 0, np.uint8)
-    for f in prange(surface_id.shape[0]):
+    for f in range(start, stop):
         surface = surface_id[f]
         if surface < 0:
             continue
@@ -288,11 +300,10 @@ def mark_samples(model, surface_id, face_id, front, face_offsets, triangles, n_s
             need_front[triangles[face, 0]] = need_front[triangles[face, 1]] = need_front[triangles[face, 2]] = 1
         else:
             need_back[triangles[face, 0]] = need_back[triangles[face, 1]] = need_back[triangles[face, 2]] = 1
-    return need_front, need_back
 
 
-@kernel(parallel=True)
-def light_samples(need_front, need_back, positions, normals, sample_offsets, toward_view, view, view_from_eye,
+@kernel()
+def light_samples(start, stop, need_front, need_back, positions, normals, sample_offsets, toward_view, view, view_from_eye,
                   kind, vector, coefficients, clamp, shininess, blinn, flags, front_weights, back_weights):
     """Each light's two weights at the samples that need them (flat: faces, Gouraud: vertices).
 
@@ -317,7 +328,7 @@ def light_samples(need_front, need_back, positions, normals, sample_offsets, tow
     for surface in range(n_surfaces):
         want_diffuse, want_specular, want_attenuation = flags[surface, 0], flags[surface, 1], flags[surface, 2]
         unlit = not (want_diffuse or want_specular) or n_lights == 0
-        for s in prange(sample_offsets[surface], sample_offsets[surface + 1]):
+        for s in range(max(start, sample_offsets[surface]), min(stop, sample_offsets[surface + 1])):
             back = need_back.shape[0] > 0 and need_back[s] != 0
             for column in range(2 * n_lights):
                 front_weights[s, column] = 0.0
@@ -347,8 +358,8 @@ def light_samples(need_front, need_back, positions, normals, sample_offsets, tow
     return front_weights, back_weights
 
 
-@kernel(parallel=True)
-def shade_samples(model, surface_id, face_id, front, position_weights, weights, visibility, face_offsets,
+@kernel()
+def shade_samples(start, stop, model, surface_id, face_id, front, position_weights, weights, visibility, face_offsets,
                   triangles, points, vertex_normals, front_weights, back_weights, view, view_from_eye, kind, vector,
                   radiance, coefficients, clamp, ambient_rgb, kd, ks, shininess, blinn, flags, background,
                   rgb, ambient, diffuse, specular):
@@ -373,14 +384,13 @@ def shade_samples(model, surface_id, face_id, front, position_weights, weights, 
 
     Outputs (allocated by the caller: numpy's allocations are reused, numba's fault in afresh)
     ------------------------------------------------------------------------------------------
-    rgb, ambient, diffuse, specular : (n, 3) float64
+    rgb, ambient, diffuse, specular : (n, 3) float64, fragments ``start:stop``
         ``rgb = ambient + diffuse + specular`` where a fragment is, ``background`` (and
         zero terms) elsewhere.
     """
-    n = surface_id.shape[0]
     n_lights = kind.shape[0]
     shadowed = visibility.shape[0] > 0
-    for f in prange(n):
+    for f in range(start, stop):
         surface = surface_id[f]
         if surface < 0:
             for c in range(3):
