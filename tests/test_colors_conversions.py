@@ -98,10 +98,20 @@ def test_yiq_fcc_matches_colorsys(random_rgb):
     assert err < FLOAT64_TOL and err_back < FLOAT64_TOL
 
 
+#: Foley et al. (1990), eq. 13.x, as printed (rows Y, I, Q): written here, not read from the module.
+FOLEY_PRINTED = np.array([[0.299, 0.587, 0.114], [0.596, -0.275, -0.321], [0.212, -0.523, 0.311]])
+
+
+def test_yiq_foley_is_the_printed_matrix():
+    """The primaries' YIQ are the printed matrix's columns (exactly: one product by 1, two by 0)."""
+    np.testing.assert_array_equal(rgb_to_yiq(np.eye(3), coefficients="foley"), FOLEY_PRINTED.T)
+    np.testing.assert_array_equal(YIQ_COEFFICIENTS["foley"], FOLEY_PRINTED)
+
+
 def test_yiq_foley_within_the_coefficient_difference_of_colorsys(random_rgb):
     # The bound the coefficient choice implies: for RGB in [0, 1], each output
-    # differs by at most the row sum of |M_foley - M_fcc|.
-    bound = np.abs(YIQ_COEFFICIENTS["foley"] - YIQ_COEFFICIENTS["fcc"]).sum(axis=1)
+    # differs by at most the row sum of |M_foley - M_fcc| (colorsys is the FCC set).
+    bound = np.abs(FOLEY_PRINTED - YIQ_COEFFICIENTS["fcc"]).sum(axis=1)
     ours = rgb_to_yiq(random_rgb, coefficients="foley")
     ref = _oracle(colorsys.rgb_to_yiq, random_rgb)
     err = np.abs(ours - ref).max(axis=0)

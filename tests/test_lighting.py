@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 from shadekit.lighting import (
-    SPECULAR_CUTOFF, attenuation, blinn_specular, illuminate, lambert, light_vectors, phong_specular,
+    SPECULAR_CUTOFF, attenuation, blinn_specular, illuminate, lambert, light_vectors, phong_specular, view_vectors,
 )
 from shadekit.scene import DirectionalLight, Material, PointLight
 
@@ -206,3 +206,29 @@ def test_terms_are_finite_bounded_and_gated(N, L, V, shininess):
         if N @ L <= 0:
             assert highlight == 0.0
     assert 0.0 <= lambert(N, L) <= 1.0
+
+
+def test_view_vectors_point_toward_the_viewer_for_both_projections():
+    """V is the unit vector from the point toward the eye: ``normalize(eye - P)``, or, for a
+    parallel camera (viewer at infinity), minus the direction of projection."""
+    from shadekit.scene import Camera
+
+    perspective = view_vectors([[0.0, 0.0, 0.0], [3.0, 0.0, 2.0]], Camera((0, 0, 2)))
+    np.testing.assert_allclose(perspective, [[0, 0, 1], [-1, 0, 0]], atol=1e-15)
+    for position, toward in (((0, 0, 2), (0, 0, 1)), ((0, -4, 0), (0, -1, 0)), ((3, 0, 0), (1, 0, 0))):
+        camera = Camera(position, view_up=(0, 0, 1) if position[2] == 0 else (0, 1, 0), parallel_scale=1)
+        np.testing.assert_allclose(view_vectors([[5.0, 5.0, 0.0]], camera) + 0.0, toward, atol=1e-15)
+
+
+def test_parallel_camera_sees_the_mirror_highlight():
+    """A plane facing +z, light and viewer along +z at infinity: R = V, so (R.V)^n = 1 and the
+    highlight is ks * Il everywhere; with V reversed it would be 0."""
+    import pyvista as pv
+
+    from shadekit.scene import Camera, Scene, Surface
+    from shadekit.shading import shade
+
+    scene = Scene([Surface(pv.Plane(), Material(ka=0, kd=0, ks=0.5, shininess=10))], [DirectionalLight((0, 0, 1))],
+                  Camera((0, 0, 3), parallel_scale=1), ambient=(0, 0, 0))
+    specular = shade(scene, "gouraud").point_data["specular"]
+    np.testing.assert_allclose(specular, 0.5, rtol=0, atol=1e-12)

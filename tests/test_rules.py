@@ -212,3 +212,33 @@ def test_render_composites_front_to_back_with_each_layers_kt(model):
     for k in range(3):  # nearest first as if it were farthest
         reverse = (1 - kts[k]) * colours[k] + kts[k] * reverse
     assert np.abs(expected[three] - reverse).max() > 0.05
+
+
+# --------------------------------------------------------------------------- planner: what counts as transparent
+
+
+@pytest.mark.parametrize("material, transparent", [
+    (Material(), False), (Material(kt=0.05), True), (Material(kt=0.3), True), (Material(kt=1.0), True),
+    (Material(kt_min=0.0, kt_max=0.2), True), (Material(kt_min=0.0, kt_max=0.0), False)])
+def test_any_transmission_makes_a_material_transparent(material, transparent):
+    """kt > 0 (or Kay's kt_min or kt_max > 0) transmits light, however little: the planner composites it."""
+    assert material.transparent is transparent
+    scene = Scene([Surface(pv.Plane(), material)], [DirectionalLight((0, 0, 1))], Camera((0, 0, 4)))
+    assert plan(scene).runs("transparency") is transparent
+
+
+def test_constant_halfway_only_with_light_and_viewer_at_infinity():
+    """Blinn's H = (L + V)/|L + V| is one vector only when L and V are both constant: a directional
+    light and a parallel camera. A perspective viewer has V per point, so H varies."""
+    blinn = Material(ks=0.5, specular="blinn")
+    light = DirectionalLight((0.3, 0.2, 1))
+
+    def decision(camera, lights=(light,), material=blinn):
+        return plan(Scene([Surface(pv.Plane(), material)], list(lights), camera)).surfaces[0].decisions[
+            "constant_halfway"]
+
+    assert decision(Camera((0, 0, 4), parallel_scale=1)).runs
+    perspective = decision(Camera((0, 0, 4)))
+    assert not perspective.runs and "perspective" in perspective.reason
+    assert not decision(Camera((0, 0, 4), parallel_scale=1), lights=(PointLight((0, 0, 2)),)).runs
+    assert not decision(Camera((0, 0, 4), parallel_scale=1), material=Material(ks=0.5)).runs  # Phong: R depends on N
