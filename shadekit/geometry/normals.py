@@ -11,6 +11,8 @@ import numpy as np
 #: A face is degenerate when twice its area is below this fraction of its longest
 #: edge squared: then the cross product has fewer than ~6 correct digits (float64).
 DEGENERATE_RATIO = 1e-10
+#: Faces per block of the vectorised passes (bounds their temporaries: about 0.1 GB).
+CHUNK = 2 ** 20
 
 
 def normalize(vectors, *, out_zero: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
@@ -61,16 +63,37 @@ def face_geometry(points: np.ndarray, triangles: np.ndarray) -> tuple[np.ndarray
     ([[0.0, 0.0, 1.0]], [0.5], [False])
     """
     # Relative to the centroid, so large coordinate offsets do not eat the digits.
-    local = points - points.mean(axis=0) if len(points) else points
-    a, b, c = (local[triangles[:, k]] for k in range(3))
-    cross = np.cross(b - a, c - a)
-    twice_area = np.linalg.norm(cross, axis=1)
-    edges = np.stack([b - a, c - b, a - c], axis=1)
-    longest_squared = np.max(np.einsum("mki,mki->mk", edges, edges), axis=1)
-    repeated = (triangles[:, 0] == triangles[:, 1]) | (triangles[:, 1] == triangles[:, 2]) | (triangles[:, 0] == triangles[:, 2])
-    degenerate = repeated | ~(twice_area > DEGENERATE_RATIO * longest_squared)
-    normals, _ = normalize(np.where(degenerate[:, None], 0.0, cross))
+    centre = points.mean(axis=0) if len(points) else np.zeros(3)
+    m = len(triangles)
+    normals, twice_area = np.empty((m, 3)), np.empty(m)
+    degenerate = np.empty(m, bool)
+    for start in range(0, m, CHUNK):  # in blocks, so the temporaries stay small on huge meshes
+        block = triangles[start:start + CHUNK]
+        a, b, c = (points[block[:, k]] - centre for k in range(3))
+        ab, bc, ca = b - a, c - b, a - c
+        cross = _cross(ab, c - a)
+        area2 = np.sqrt(_dot(cross, cross))
+        longest_squared = np.maximum(np.maximum(_dot(ab, ab), _dot(bc, bc)), _dot(ca, ca))
+        repeated = (block[:, 0] == block[:, 1]) | (block[:, 1] == block[:, 2]) | (block[:, 0] == block[:, 2])
+        bad = repeated | ~(area2 > DEGENERATE_RATIO * longest_squared)
+        normals[start:start + CHUNK] = cross / np.where(bad, 1.0, area2)[:, None]
+        normals[start:start + CHUNK][bad] = 0.0
+        twice_area[start:start + CHUNK], degenerate[start:start + CHUNK] = area2, bad
     return normals, 0.5 * twice_area, degenerate
+
+
+def _dot(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Row-wise dot products of (m, 3) arrays, x + y + z in that order."""
+    return u[:, 0] * v[:, 0] + u[:, 1] * v[:, 1] + u[:, 2] * v[:, 2]
+
+
+def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Row-wise cross products of (m, 3) arrays (np.cross's formula, without its axis handling)."""
+    out = np.empty_like(u)
+    out[:, 0] = u[:, 1] * v[:, 2] - u[:, 2] * v[:, 1]
+    out[:, 1] = u[:, 2] * v[:, 0] - u[:, 0] * v[:, 2]
+    out[:, 2] = u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
+    return out
 
 
 def corner_angles(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
@@ -119,10 +142,10 @@ def vertex_normals(points: np.ndarray, triangles: np.ndarray, face_normals: np.n
     else:
         raise ValueError(f"rule must be 'mean', 'area' or 'angle', got {rule!r}")
     weights = weights * valid[:, None]
-    index = triangles.ravel()
-    summed = np.stack(
-        [np.bincount(index, weights=(weights * face_normals[:, None, k]).ravel(), minlength=len(points))
-         for k in range(3)],
-        axis=1,
-    )
+    # One weighted count per corner and axis: temporaries of m values, not (m, 3, 3).
+    summed = np.zeros((len(points), 3))
+    for corner in range(3):
+        index = np.ascontiguousarray(triangles[:, corner])
+        for k in range(3):
+            summed[:, k] += np.bincount(index, weights=weights[:, corner] * face_normals[:, k], minlength=len(points))
     return normalize(summed)

@@ -12,7 +12,7 @@ import numpy as np
 import pyvista as pv
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
-from shadekit.geometry.normals import face_geometry, normalize, vertex_normals
+from shadekit.geometry.normals import CHUNK, _cross, _dot, face_geometry, normalize, vertex_normals
 
 __all__ = ["PreparedMesh", "PreparationReport", "prepare_mesh", "split_creases", "weld_points"]
 
@@ -328,19 +328,53 @@ def boundary_edge_count(points: np.ndarray, triangles: np.ndarray) -> int:
     >>> boundary_edge_count(np.eye(3), np.array([[0, 1, 2]]))
     3
     """
-    by_position, first = position_groups(points)
-    keys = np.sort(edge_keys(by_position[triangles], len(first)))
-    if len(keys) == 0:
+    if len(triangles) == 0:
         return 0
+    # Closed by index means closed by position too (merging points only merges edges, and an
+    # edge whose ends coincide belongs to a zero-area face): then the position sort is skipped.
+    if _single_edges(edge_keys(triangles, len(points))) == 0:
+        return 0
+    by_position, first = position_groups(points)
+    return _single_edges(edge_keys(by_position[triangles], len(first)))
+
+
+def _single_edges(keys: np.ndarray) -> int:
+    """How many keys occur exactly once."""
+    keys = np.sort(keys)
     starts = np.flatnonzero(np.concatenate([[True], keys[1:] != keys[:-1], [True]]))
     return int(np.sum(np.diff(starts) == 1))
 
 
 def signed_volume(points: np.ndarray, triangles: np.ndarray) -> float:
-    """Volume enclosed by a closed triangle mesh, positive when wound outward (CCW seen from outside)."""
-    local = points - points.mean(axis=0)
-    a, b, c = (local[triangles[:, k]] for k in range(3))
-    return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0)
+    """Volume enclosed by a closed triangle mesh, positive when wound outward (CCW seen from outside).
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> cube = prepare_mesh(pv.Cube())
+    >>> round(signed_volume(cube.points, cube.triangles), 12)
+    1.0
+    """
+    centre = points.mean(axis=0)
+    total = 0.0
+    for start in range(0, len(triangles), CHUNK):  # in blocks: small temporaries on huge meshes
+        a, b, c = (points[triangles[start:start + CHUNK, k]] - centre for k in range(3))
+        # a . (b x c) = a . ((b - a) x (c - a)): the product the face normals are made of.
+        total += float(_dot(a, _cross(b - a, c - a)).sum())
+    return total / 6.0
+
+
+def _volume_sign(points, triangles, face_normals, face_areas) -> float:
+    """:func:`signed_volume` from the face normals and areas already at hand (one gather, not three).
+
+    ``a . (b x c) = a . (2 A n)`` with a the first corner relative to the centroid.
+    """
+    centre = points.mean(axis=0)
+    total = 0.0
+    for start in range(0, len(triangles), CHUNK):
+        a = points[triangles[start:start + CHUNK, 0]] - centre
+        total += float((_dot(a, face_normals[start:start + CHUNK]) * face_areas[start:start + CHUNK]).sum())
+    return total / 3.0
 
 
 def prepare_mesh(mesh: pv.DataSet, *, normals: str = "mean", weld: bool = False,
@@ -383,7 +417,7 @@ def prepare_mesh(mesh: pv.DataSet, *, normals: str = "mean", weld: bool = False,
     boundary = boundary_edge_count(points, triangles) if len(triangles) else 0
     # A closed surface wound inward would get inward normals; turn it outward. An open
     # surface has no inside, and given normals are the user's word: both are kept.
-    inward = bool(boundary == 0 and len(triangles) and signed_volume(points, triangles) < 0)
+    inward = bool(boundary == 0 and len(triangles) and _volume_sign(points, triangles, face_normals, face_areas) < 0)
     flipped = inward and given is None
     if flipped:
         triangles = triangles[:, ::-1].copy()
