@@ -102,8 +102,13 @@ class PreparedMesh:
 
     @cached_property
     def face_centroids(self) -> np.ndarray:
-        """(m, 3) centroids, where the flat model takes L and V (computed once)."""
-        return self.points[self.triangles].mean(axis=1)
+        """(m, 3) centroids, where the flat model takes L and V (computed once, on first use)."""
+        centroids = np.empty((len(self.triangles), 3))
+        for start in range(0, len(self.triangles), CHUNK):  # no (m, 3, 3) temporary on huge meshes
+            block = self.triangles[start:start + CHUNK]
+            centroids[start:start + CHUNK] = (self.points[block[:, 0]] + self.points[block[:, 1]]
+                                              + self.points[block[:, 2]]) / 3.0
+        return centroids
 
     def to_polydata(self, *, carry_arrays: bool = True) -> pv.PolyData:
         """A new PolyData of the prepared triangles.

@@ -10,6 +10,7 @@ from __future__ import annotations
 import weakref
 from collections import OrderedDict
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -28,7 +29,8 @@ class SceneGeometry:
     ----------
     points, vertex_normals : (n, 3)
     triangles : (m, 3) int64, scene-wide vertex indices
-    face_normals, face_centroids : (m, 3)
+    face_normals : (m, 3)
+    face_centroids : (m, 3), built on first use (flat shading)
     face_offsets : (n_surfaces + 1,) int64, surface s owns faces ``face_offsets[s]:face_offsets[s+1]``
     point_offsets : (n_surfaces + 1,) int64, and vertices ``point_offsets[s]:point_offsets[s+1]``
     """
@@ -37,9 +39,16 @@ class SceneGeometry:
     vertex_normals: np.ndarray
     triangles: np.ndarray
     face_normals: np.ndarray
-    face_centroids: np.ndarray
     face_offsets: np.ndarray
     point_offsets: np.ndarray
+    surface_refs: tuple = ()  # weak: the cache must not keep the surfaces alive
+
+    @cached_property
+    def face_centroids(self) -> np.ndarray:
+        prepared = [ref().prepared for ref in self.surface_refs]
+        if len(prepared) == 1:
+            return _contiguous(prepared[0].face_centroids, np.float64)
+        return np.concatenate([p.face_centroids for p in prepared]).astype(np.float64, copy=False)
 
     @property
     def n_faces(self) -> int:
@@ -62,13 +71,12 @@ def _build(surfaces) -> SceneGeometry:
         only = prepared[0]
         return SceneGeometry(_contiguous(only.points, np.float64), _contiguous(only.vertex_normals, np.float64),
                              _contiguous(only.triangles, np.int64), _contiguous(only.face_normals, np.float64),
-                             _contiguous(only.face_centroids, np.float64), face_offsets, point_offsets)
+                             face_offsets, point_offsets, tuple(weakref.ref(s) for s in surfaces))
     triangles = np.concatenate([p.triangles.astype(np.int64) + offset for p, offset in zip(prepared, point_offsets)])
     return SceneGeometry(np.concatenate([p.points for p in prepared]).astype(np.float64, copy=False),
                          np.concatenate([p.vertex_normals for p in prepared]).astype(np.float64, copy=False),
                          triangles, np.concatenate([p.face_normals for p in prepared]).astype(np.float64, copy=False),
-                         np.concatenate([p.face_centroids for p in prepared]).astype(np.float64, copy=False),
-                         face_offsets, point_offsets)
+                         face_offsets, point_offsets, tuple(weakref.ref(s) for s in surfaces))
 
 
 def scene_geometry(surfaces) -> SceneGeometry:

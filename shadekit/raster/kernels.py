@@ -427,14 +427,15 @@ def _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t, px, 
 
 @kernel()
 def _owner(offsets, index):
-    """The range ``offsets[k]:offsets[k+1]`` holding ``index``: a scan for a few surfaces, else a bisection."""
-    n = offsets.shape[0] - 1
-    if n <= 8:
-        k = 0
-        while k < n - 1 and index >= offsets[k + 1]:
-            k += 1
-        return k
-    return np.searchsorted(offsets, index, side="right") - 1
+    """The range ``offsets[k]:offsets[k+1]`` holding ``index`` (offsets ascending): a bisection."""
+    low, high = 0, offsets.shape[0] - 2  # the answer lies in [low, high]
+    while low < high:
+        middle = (low + high + 1) // 2
+        if index >= offsets[middle]:
+            low = middle
+        else:
+            high = middle - 1
+    return low
 
 
 @kernel()
