@@ -161,7 +161,14 @@ def _triangles_of(mesh: pv.DataSet):
     if surface.n_cells == 0:
         raise ValueError("mesh has no polygons to shade")
     given = surface.point_data.active_normals
-    sizes = np.diff(vtk_to_numpy(surface.GetPolys().GetOffsetsArray()))
+    given = None if given is None else np.asarray(given, dtype=float)
+    polys = surface.GetPolys()
+    sizes = np.diff(vtk_to_numpy(polys.GetOffsetsArray()))
+    if surface.n_strips == 0 and len(sizes) and (sizes == 3).all():
+        # Triangles already: read VTK's connectivity directly (one copy, no intermediate mesh).
+        triangles = vtk_to_numpy(polys.GetConnectivityArray()).reshape(-1, 3).astype(np.int64)
+        points = np.array(surface.points, dtype=float)
+        return points, triangles, np.arange(len(triangles), dtype=np.int64), given, 0, surface
     work = pv.PolyData(surface.points.copy(), faces=surface.faces, strips=surface.strips)
     work.cell_data["source_cell"] = np.arange(work.n_cells)
     polygons_split = int(np.sum(sizes > 3)) + int(surface.n_strips)
@@ -169,7 +176,6 @@ def _triangles_of(mesh: pv.DataSet):
         work = work.triangulate()
     triangles = work.regular_faces.astype(np.int64) if work.n_cells else np.zeros((0, 3), np.int64)
     source = np.asarray(work.cell_data["source_cell"], dtype=np.int64)
-    given = None if given is None else np.asarray(given, dtype=float)
     return np.asarray(work.points, dtype=float), triangles, source, given, polygons_split, surface
 
 
