@@ -85,7 +85,7 @@ def test_readme_phong_claim_is_what_a_run_measures():
     """The README's "Phong matches VTK's within one grey level" on the default scene and the bunny."""
     import pyvista as pv
 
-    from conftest import mesh_path
+    from conftest import SHARED_MESH_NAMES, mesh_path
     from shadekit.scenes import default_scene, mesh_scene
     from test_fragment_vtk import agreement
 
@@ -93,6 +93,9 @@ def test_readme_phong_claim_is_what_a_run_measures():
     claims = re.findall(r"Phong matches VTK's (?:pixels )?within (one|\d+) grey levels?", readme)
     assert claims, "the README should quote how closely Phong matches VTK"
     quoted = max(1 if claim == "one" else int(claim) for claim in claims)
-    for scene in (default_scene((240, 180)), mesh_scene(pv.read(mesh_path("stanford-bunny")), size=(240, 240))):
+    # The claim names the bunny: checked where ../shared has it (a fresh clone checks the default scene).
+    scenes = [default_scene((240, 180))] + [mesh_scene(pv.read(mesh_path(name)), size=(240, 240))
+                                            for name in SHARED_MESH_NAMES if name == "stanford-bunny"]
+    for scene in scenes:
         result = agreement(scene)
         assert result["pixels"] > 5000 and result["max"] <= quoted, result
