@@ -328,7 +328,11 @@ def edge_keys(corners: np.ndarray, n_points: int) -> np.ndarray:
     corners = np.asarray(corners, dtype=np.int64)
     start = corners.ravel()
     end = corners[:, [1, 2, 0]].ravel()
-    return np.minimum(start, end) * np.int64(n_points) + np.maximum(start, end)
+    keys = np.minimum(start, end)
+    np.maximum(start, end, out=end)  # in place: a few arrays of 3m keys at most, on huge meshes too
+    keys *= np.int64(n_points)
+    keys += end
+    return keys
 
 
 def boundary_edge_count(points: np.ndarray, triangles: np.ndarray) -> int:
@@ -350,10 +354,13 @@ def boundary_edge_count(points: np.ndarray, triangles: np.ndarray) -> int:
 
 
 def _single_edges(keys: np.ndarray) -> int:
-    """How many keys occur exactly once."""
-    keys = np.sort(keys)
-    starts = np.flatnonzero(np.concatenate([[True], keys[1:] != keys[:-1], [True]]))
-    return int(np.sum(np.diff(starts) == 1))
+    """How many keys occur exactly once (``keys`` is sorted in place)."""
+    keys.sort()
+    differs = keys[1:] != keys[:-1]
+    single = np.ones(len(keys), bool)
+    single[1:] &= differs
+    single[:-1] &= differs
+    return int(np.count_nonzero(single))
 
 
 def signed_volume(points: np.ndarray, triangles: np.ndarray) -> float:

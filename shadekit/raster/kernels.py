@@ -1,4 +1,9 @@
-"""The rasterizer's numba kernels: clipping, row binning, depth-tested coverage, resolve.
+"""The rasterizer's numba kernels: transform and snap, clipping, row binning, the raster loop, resolve.
+
+The hot kernels take an index range ``(start, stop, ...)`` first and write into
+arrays the caller allocated: :func:`shadekit._threads.run_chunks` runs the ranges on
+every core (they release the GIL), and numpy's allocations are reused from frame to
+frame where a kernel's own would fault in fresh pages (:mod:`shadekit._memory`).
 
 Every kernel and every jitted helper it calls live in this one module, because numba's
 on-disk cache is keyed on the kernel's own source file (an edit to a helper elsewhere

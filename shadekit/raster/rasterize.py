@@ -1,23 +1,26 @@
 """Scene -> Fragments: project, clip in clip space, snap, rasterize with a z-buffer.
 
-The stages, each a few lines here and a kernel in :mod:`shadekit.raster.kernels`:
+The stages, each a few lines here and a kernel in :mod:`shadekit.raster.kernels`
+(the kernels run on index ranges, in parallel threads: :mod:`shadekit._threads`):
 
-1. world -> clip coordinates with VTK's own view and projection matrices (float64);
-2. triangles entirely outside one clipping plane are dropped, triangles crossing the
+1. world -> clip -> window coordinates with VTK's own view and projection matrices
+   (float64), snapped to 1/256 pixel, with each vertex's clipping outcode
+   (``transform_vertices``);
+2. each triangle classified and its bands of rows found (``setup_triangles``);
+   triangles entirely outside one clipping plane are dropped, triangles crossing the
    near or far plane (or a distant guard band around the viewport, which only keeps
    the fixed-point arithmetic in range) are clipped into smaller ones, never dropped
    or wrapped through the eye;
-3. perspective divide, viewport transform, snap to 1/256 pixel;
-4. rows are binned in bands and the bands rasterized in parallel (depth and triangle
-   per pixel only), then the winner's barycentrics are resolved once per pixel.
+3. triangles binned by band in draw order (``bin_bands``), the bands rasterized in
+   parallel by the one raster loop (``raster_bands``: depth and triangle per pixel),
+   then each pixel resolved once (``resolve``: surface, face, facing, and the
+   barycentrics when the shading reads them).
 
 Transparency needs every fragment of a pixel in depth order, not just the nearest:
-:func:`rasterize_layers` is the per-pixel list mode. ``draw_depth`` is the only stage
-that keeps one fragment; the list mode runs the same band loop twice
-(``count_fragments``: fragments per pixel, whose prefix sum gives each pixel's slots
-in one flat array; ``write_fragments``: ``(depth, primitive)`` pairs into each pixel's
-next free slot, then each pixel's list sorted by depth) and resolves every fragment
-with ``resolve``'s arithmetic (``resolve_fragments``). It returns
+:func:`rasterize_layers` is the per-pixel list mode: the same raster loop counts the
+fragments of each pixel (their prefix sum gives each pixel's slots in one flat
+array), writes ``(depth, primitive)`` pairs into the slots and sorts each pixel's
+list with the same depth rule, then ``resolve`` runs on every fragment. It returns
 :class:`LayeredFragments`: memory grows with the number of fragments, not with the
 deepest pixel's count times the frame; the layered (L, H, W) view, and each layer as
 an ordinary ``Fragments``, are built on demand.

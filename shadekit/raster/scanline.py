@@ -19,9 +19,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import prange
 
 from shadekit._jit import kernel
+from shadekit._threads import run_chunks
 from shadekit.raster.fragments import Fragments
 
 __all__ = ["scanline_interpolate", "corner_values"]
@@ -60,17 +60,18 @@ def corner_values(fragments: Fragments, values) -> np.ndarray:
     return corners
 
 
-@kernel(parallel=True)
-def _walk(x, y, corners, primitive, out):
+@kernel()
+def _walk(start, stop, x, y, corners, primitive, out):
     """Fill ``out[row, i]`` for every pixel whose z-buffer winner is triangle t, incrementally.
 
     x, y : (t, 3) window x and y-from-the-top of each corner, working dtype
     corners : (t, 3, C) working dtype
-    out : (H, W, C) working dtype, written in place
+    out : (H, W, C) working dtype, written in place (triangles ``start:stop``; each writes
+        only the pixels it won, so ranges of triangles run in parallel threads)
     """
     height, width = primitive.shape
     n_channels = corners.shape[2]
-    for t in prange(x.shape[0]):
+    for t in range(start, stop):
         order = np.argsort(y[t])
         top, mid, bottom = order[0], order[1], order[2]
         y0, y1, y2 = y[t, top], y[t, mid], y[t, bottom]
@@ -196,5 +197,5 @@ def scanline_interpolate(fragments: Fragments, values, *, back_values=None, dtyp
     x = (screen.window_x[screen.triangles] / scale).astype(dtype)
     y = (height - screen.window_y[screen.triangles] / scale).astype(dtype)
     out = np.zeros((height, width, corners.shape[2]), dtype)
-    _walk(x, y, corners.astype(dtype), np.asarray(fragments.primitive_id), out)
+    run_chunks(_walk, len(x), x, y, corners.astype(dtype), np.asarray(fragments.primitive_id), out, grain=2000)
     return out

@@ -36,9 +36,9 @@ fragment to [0, 1] before blending, so keep comparison scenes unsaturated.
 from __future__ import annotations
 
 import numpy as np
-from numba import prange
 
 from shadekit._jit import kernel
+from shadekit._threads import run_chunks
 from shadekit._validate import as_choice
 from shadekit.raster import LayeredFragments, list_barycentric, rasterize, rasterize_layers
 from shadekit.scene import Scene
@@ -110,7 +110,6 @@ def composite_layers(colors, transmission, count, background) -> tuple[np.ndarra
     return rgb, transmittance
 
 
-@kernel(parallel=True)
 def _composite_lists(colors, transmission, offsets):
     """:func:`composite_layers` over flat per-pixel lists, on a zero background.
 
@@ -119,16 +118,23 @@ def _composite_lists(colors, transmission, offsets):
     Returns the composited (P, C) colour and the (P,) product of the kt.
     """
     n_pixels = offsets.shape[0] - 1
-    channels = colors.shape[1]
-    rgb = np.zeros((n_pixels, channels))
+    rgb = np.zeros((n_pixels, colors.shape[1]))
     transmittance = np.ones(n_pixels)
-    for p in prange(n_pixels):
+    run_chunks(_composite_chunk, n_pixels, np.ascontiguousarray(colors, np.float64),
+               np.ascontiguousarray(transmission, np.float64), offsets, rgb, transmittance, grain=20_000)
+    return rgb, transmittance
+
+
+@kernel()
+def _composite_chunk(start, stop, colors, transmission, offsets, rgb, transmittance):
+    """:func:`_composite_lists` for pixels ``start:stop``."""
+    channels = colors.shape[1]
+    for p in range(start, stop):
         for f in range(offsets[p + 1] - 1, offsets[p] - 1, -1):  # farthest fragment first
             kt = transmission[f]
             for c in range(channels):
                 rgb[p, c] = (1.0 - kt) * colors[f, c] + kt * rgb[p, c]
             transmittance[p] *= kt
-    return rgb, transmittance
 
 
 def _list_transmission(scene: Scene, layers: LayeredFragments, model: str, weights) -> np.ndarray:
