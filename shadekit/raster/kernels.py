@@ -38,13 +38,13 @@ FILL_RULE = 1
 _HALF = SUBPIXEL // 2
 
 
-@kernel()
+@kernel(inline=True)
 def _edge(ax, ay, bx, by, px, py):
     """Twice the signed area of (a, b, p): > 0 when p is left of a -> b (y up). int64, exact."""
     return (bx - ax) * (py - ay) - (by - ay) * (px - ax)
 
 
-@kernel()
+@kernel(inline=True)
 def _owns_ties(dx, dy, fill_rule):
     """1 if a counter-clockwise edge with direction (dx, dy) owns pixel centres on it, else 0.
 
@@ -56,7 +56,7 @@ def _owns_ties(dx, dy, fill_rule):
     return 0
 
 
-@kernel()
+@kernel(inline=True)
 def _centre_range(lo, hi, n):
     """Indices k in [0, n) whose pixel centre ``SUBPIXEL * k + HALF`` lies in [lo, hi]."""
     first = (lo - _HALF + SUBPIXEL - 1) // SUBPIXEL
@@ -64,7 +64,7 @@ def _centre_range(lo, hi, n):
     return max(first, 0), min(last, n - 1)
 
 
-@kernel()
+@kernel(inline=True)
 def _triangle_setup(X, Y, a, b, c, width, height, fill_rule):
     """What every raster loop needs of one screen triangle.
 
@@ -86,7 +86,7 @@ def _triangle_setup(X, Y, a, b, c, width, height, fill_rule):
     return sign, tie_a, tie_b, tie_c, i0, i1, j0, j1, 1.0 / abs(area)
 
 
-@kernel()
+@kernel(inline=True)
 def _row_start(X, Y, a, b, c, sign, i0, j):
     """The three edge functions at pixel centre (i0, j) and their exact integer steps along the row."""
     py = SUBPIXEL * j + _HALF
@@ -318,7 +318,7 @@ def bin_bands(first_band, last_band, n_bands):
 NEAREST, COUNT, WRITE = 0, 1, 2
 
 
-@kernel()
+@kernel(inline=True)
 def _in_front(z, other):
     """The depth rule, in one place: OpenGL's ``GL_LEQUAL`` (VTK's): of two fragments at
     equal depth, the one drawn later wins (is put in front)."""
@@ -402,32 +402,22 @@ def raster_bands(first, stop, mode, X, Y, Z, triangles, band_start, band_triangl
                     primitive[q + 1] = drawn
 
 
-@kernel()
-def _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t, px, py, perspective):
-    """Barycentrics of pixel centre (px, py) in triangle t's *source* triangle, and its winding.
-
-    The three exact edge functions divided by the area (screen-linear weights),
-    optionally made perspective-correct as OpenGL does (``b_k / w_k`` renormalised),
-    then a clipped sub-triangle's weights mapped back to its source triangle.
-    Returns ``(w0, w1, w2, counter_clockwise)``.
-    """
-    a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
-    area = _edge(X[a], Y[a], X[b], Y[b], X[c], Y[c])
-    w0 = _edge(X[b], Y[b], X[c], Y[c], px, py) / area
-    w1 = _edge(X[c], Y[c], X[a], Y[a], px, py) / area
-    w2 = _edge(X[a], Y[a], X[b], Y[b], px, py) / area
+@kernel(inline=True)
+def _weights(e0, e1, e2, area, inv_wa, inv_wb, inv_wc, perspective):
+    """Barycentrics from the three exact edge functions: screen-linear (``e_k / area``), or
+    perspective-correct as OpenGL does (``b_k / w_k`` renormalised; the area cancels)."""
     if perspective:
-        wa, wb, wc = w0 * inv_w[a], w1 * inv_w[b], w2 * inv_w[c]
-        total = wa + wb + wc
-        w0, w1, w2 = wa / total, wb / total, wc / total
-    slot = clip_slot[t] if clip_slot.shape[0] > 0 else -1  # empty: nothing was clipped
-    if slot >= 0:
-        mix = clip_barycentric[slot]  # (corner, source vertex)
-        s0 = w0 * mix[0, 0] + w1 * mix[1, 0] + w2 * mix[2, 0]
-        s1 = w0 * mix[0, 1] + w1 * mix[1, 1] + w2 * mix[2, 1]
-        s2 = w0 * mix[0, 2] + w1 * mix[1, 2] + w2 * mix[2, 2]
-        w0, w1, w2 = s0, s1, s2
-    return w0, w1, w2, area > 0
+        wa, wb, wc = e0 * inv_wa, e1 * inv_wb, e2 * inv_wc
+        scale = 1.0 / (wa + wb + wc)
+        return wa * scale, wb * scale, wc * scale
+    return e0 / area, e1 / area, e2 / area
+
+
+@kernel(inline=True)
+def _to_source(w0, w1, w2, mix):
+    """A clipped sub-triangle's weights mapped back to its source triangle (``mix``: corner x source vertex)."""
+    return (w0 * mix[0, 0] + w1 * mix[1, 0] + w2 * mix[2, 0], w0 * mix[0, 1] + w1 * mix[1, 1] + w2 * mix[2, 1],
+            w0 * mix[0, 2] + w1 * mix[1, 2] + w2 * mix[2, 2])
 
 
 @kernel()
@@ -452,7 +442,7 @@ def resolve(first, stop, X, Y, inv_w, triangles, clip_slot, clip_barycentric, so
     storing them for every overdrawn fragment), divides by the area (screen-linear
     weights, the course's scanline), optionally makes them perspective-correct as
     OpenGL does (``b_k / w_k`` renormalised), and maps a clipped sub-triangle's
-    weights back to its source triangle (:func:`_source_weights`). Serves the z-buffer
+    weights back to its source triangle (:func:`_weights`, :func:`_to_source`). Serves the z-buffer
     (``pixel`` empty: fragment f is pixel f, row-major, row 0 at the top; uncovered
     where ``primitive < 0``) and the flat fragment lists (``pixel[f]`` its pixel).
     Rows ``first:stop`` of ``width`` fragments each (run in parallel threads).
@@ -490,16 +480,24 @@ def resolve(first, stop, X, Y, inv_w, triangles, clip_slot, clip_barycentric, so
             p = pixel[f] if listed else f
             i, j = (p % width, height - 1 - p // width) if listed else (f - row * width, height - 1 - row)
             px, py = SUBPIXEL * i + _HALF, SUBPIXEL * j + _HALF
-            if weights:
-                w0, w1, w2, ccw = _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t, px, py,
-                                                  perspective)
-                barycentric[f, 0], barycentric[f, 1], barycentric[f, 2] = w0, w1, w2
-            if screen_linear:
-                w0, w1, w2, ccw = _source_weights(X, Y, inv_w, triangles, clip_slot, clip_barycentric, t, px, py,
-                                                  False)
-                linear[f, 0], linear[f, 1], linear[f, 2] = w0, w1, w2
             a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
-            front[f] = _edge(X[a], Y[a], X[b], Y[b], X[c], Y[c]) > 0
+            area = _edge(X[a], Y[a], X[b], Y[b], X[c], Y[c])
+            front[f] = area > 0  # counter-clockwise on screen
+            if weights or screen_linear:
+                e0 = float(_edge(X[b], Y[b], X[c], Y[c], px, py))
+                e1 = float(_edge(X[c], Y[c], X[a], Y[a], px, py))
+                e2 = float(_edge(X[a], Y[a], X[b], Y[b], px, py))
+                slot = clip_slot[t] if clip_slot.shape[0] > 0 else -1  # empty: nothing was clipped
+                if weights:
+                    w0, w1, w2 = _weights(e0, e1, e2, area, inv_w[a], inv_w[b], inv_w[c], perspective)
+                    if slot >= 0:
+                        w0, w1, w2 = _to_source(w0, w1, w2, clip_barycentric[slot])
+                    barycentric[f, 0], barycentric[f, 1], barycentric[f, 2] = w0, w1, w2
+                if screen_linear:
+                    w0, w1, w2 = _weights(e0, e1, e2, area, inv_w[a], inv_w[b], inv_w[c], False)
+                    if slot >= 0:
+                        w0, w1, w2 = _to_source(w0, w1, w2, clip_barycentric[slot])
+                    linear[f, 0], linear[f, 1], linear[f, 2] = w0, w1, w2
             face = source[t] if source.shape[0] > 0 else t  # empty: drawn triangle t is face t
             surface = _owner(face_offsets, face)
             surface_id[f] = surface

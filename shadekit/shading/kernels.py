@@ -142,13 +142,13 @@ def pack_materials(materials, ambient, terms) -> tuple[np.ndarray, ...]:
             np.array(flags, np.bool_).reshape(-1, 3))
 
 
-@kernel()
+@kernel(inline=True)
 def _clamped_dot(ax, ay, az, bx, by, bz):
     d = ax * bx + ay * by + az * bz
     return min(max(d, -1.0), 1.0)
 
 
-@kernel()
+@kernel(inline=True)
 def _power(cosine, shininess):
     """``cosine ** shininess`` for cosine in [0, 1] with the cutoff; ``0 ** 0 = 1``."""
     if shininess == 0.0:
@@ -159,7 +159,7 @@ def _power(cosine, shininess):
     return math.exp(exponent) if exponent > _LOG_CUTOFF else 0.0
 
 
-@kernel()
+@kernel(inline=True)
 def _view(px, py, pz, view, view_from_eye):
     """V at a point: ``normalize(eye - P)``, or the constant V of a viewer at infinity; 0 where undefined."""
     if not view_from_eye:
@@ -167,11 +167,12 @@ def _view(px, py, pz, view, view_from_eye):
     vx, vy, vz = view[0] - px, view[1] - py, view[2] - pz
     length = math.sqrt(vx * vx + vy * vy + vz * vz)
     if 0.0 < length < math.inf:
-        return vx / length, vy / length, vz / length
+        inverse = 1.0 / length  # one division, three products
+        return vx * inverse, vy * inverse, vz * inverse
     return 0.0, 0.0, 0.0
 
 
-@kernel()
+@kernel(inline=True)
 def _light_weights(px, py, pz, nx, ny, nz, vx, vy, vz, li, kind, vector, coefficients, clamp, shininess, blinn,
                    want_diffuse, want_specular, want_attenuation):
     """The course's model for one light at one sample: ``(fat max(N·L, 0), fat lum (R·V)^n)``.
@@ -184,7 +185,8 @@ def _light_weights(px, py, pz, nx, ny, nz, vx, vy, vz, li, kind, vector, coeffic
         distance = math.sqrt(lx * lx + ly * ly + lz * lz)
         if not 0.0 < distance < math.inf:
             return 0.0, 0.0  # the point is at the light: L undefined, no light (as illuminate)
-        lx, ly, lz = lx / distance, ly / distance, lz / distance
+        inverse = 1.0 / distance
+        lx, ly, lz = lx * inverse, ly * inverse, lz * inverse
         denominator = coefficients[li, 0] + coefficients[li, 1] * distance + coefficients[li, 2] * distance * distance
         fat = 1.0 / denominator if denominator != 0.0 else math.inf
         if clamp[li]:
@@ -204,7 +206,8 @@ def _light_weights(px, py, pz, nx, ny, nz, vx, vy, vz, li, kind, vector, coeffic
             hx, hy, hz = lx + vx, ly + vy, lz + vz
             length = math.sqrt(hx * hx + hy * hy + hz * hz)
             if 0.0 < length < math.inf:
-                hx, hy, hz = hx / length, hy / length, hz / length
+                inverse = 1.0 / length
+                hx, hy, hz = hx * inverse, hy * inverse, hz * inverse
             else:
                 hx, hy, hz = 0.0, 0.0, 0.0
             cosine = _clamped_dot(nx, ny, nz, hx, hy, hz)
