@@ -242,3 +242,41 @@ def test_constant_halfway_only_with_light_and_viewer_at_infinity():
     assert not perspective.runs and "perspective" in perspective.reason
     assert not decision(Camera((0, 0, 4), parallel_scale=1), lights=(PointLight((0, 0, 2)),)).runs
     assert not decision(Camera((0, 0, 4), parallel_scale=1), material=Material(ks=0.5)).runs  # Phong: R depends on N
+
+
+# --------------------------------------------------------------------------- shadows: the mask is "count > 0"
+
+
+@pytest.mark.parametrize("method", ["zpass", "zfail", "raycast"])
+def test_a_point_inside_one_shadow_volume_is_shadowed(method):
+    """The counting rule: shadowed where the count is > 0, lit where it is 0.
+
+    A square card over a floor, lit from straight above: the floor under the card is behind
+    one surface (count 1), the floor under a closed sphere behind two (the light ray enters and
+    leaves it: count 2), the floor far from both behind none (count 0). The mask is
+    ``count > 0`` where covered.
+    """
+    from shadekit.raster import rasterize
+    from shadekit.shading.fragment import fragment_positions
+    from shadekit.shadows import pixel_shadows
+
+    card = pv.Plane(center=(-0.9, 0, 1.0), i_size=0.8, j_size=0.8)
+    sphere = pv.Sphere(radius=0.4, center=(0.9, 0, 1.0), theta_resolution=24, phi_resolution=16)
+    floor = pv.Plane(i_size=5, j_size=4, i_resolution=10, j_resolution=8)
+    scene = Scene([Surface(card, Material(), name="card"), Surface(sphere, Material(), name="sphere"),
+                   Surface(floor, Material(), name="floor")],
+                  [DirectionalLight((0, 0, 1))], Camera((0, -4, 3)), size=(120, 90))
+    fragments = rasterize(scene)
+    positions = fragment_positions(scene, fragments)
+    result = pixel_shadows(scene, positions, fragments.coverage, method=method)
+    count, mask = result.count[0], result.mask[0]
+    on_floor = fragments.surface_id == 2
+    x, y = positions[..., 0], positions[..., 1]
+    under_card = on_floor & (np.abs(x + 0.9) < 0.3) & (np.abs(y) < 0.3)
+    under_sphere = on_floor & (np.hypot(x - 0.9, y) < 0.25)
+    away = on_floor & (np.abs(y) > 1.0)
+    assert under_card.sum() > 20 and under_sphere.sum() > 20 and away.sum() > 500
+    assert (count[under_card] == 1).all() and mask[under_card].all()
+    assert (count[under_sphere] == 2).all() and mask[under_sphere].all()
+    assert (count[away] == 0).all() and not mask[away].any()
+    np.testing.assert_array_equal(mask, (count > 0) & fragments.coverage)
