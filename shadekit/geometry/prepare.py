@@ -155,21 +155,26 @@ def _triangles_of(mesh: pv.DataSet):
     surface = mesh if isinstance(mesh, pv.PolyData) else mesh.extract_surface(algorithm=None)
     if surface.n_lines or surface.n_verts:
         raise ValueError(
-            f"mesh has {surface.n_lines} line and {surface.n_verts} vertex cells, which cannot be "
-            "triangulated; pass a surface mesh (polygons or triangle strips only)"
+            f"mesh has {surface.n_lines} line and {surface.n_verts} vertex cells (first: cell 0), which "
+            "cannot be triangulated; pass a surface mesh (polygons or triangle strips only)"
         )
     if surface.n_cells == 0:
         raise ValueError("mesh has no polygons to shade")
     given = surface.point_data.active_normals
     given = None if given is None else np.asarray(given, dtype=float)
     polys = surface.GetPolys()
-    sizes = np.diff(vtk_to_numpy(polys.GetOffsetsArray()))
+    offsets = vtk_to_numpy(polys.GetOffsetsArray())
+    sizes = np.diff(offsets)
+    _check_indices(polys, offsets, 0, surface.n_points, "face")
+    if surface.n_strips:
+        strips = surface.GetStrips()
+        _check_indices(strips, vtk_to_numpy(strips.GetOffsetsArray()), len(sizes), surface.n_points, "strip")
     if surface.n_strips == 0 and len(sizes) and (sizes == 3).all():
         # Triangles already: read VTK's connectivity directly (one copy, no intermediate mesh).
         triangles = vtk_to_numpy(polys.GetConnectivityArray()).reshape(-1, 3).astype(np.int64)
-        points = np.array(surface.points, dtype=float)
+        points = _finite_points(surface)
         return points, triangles, np.arange(len(triangles), dtype=np.int64), given, 0, surface
-    work = pv.PolyData(surface.points.copy(), faces=surface.faces, strips=surface.strips)
+    work = pv.PolyData(_finite_points(surface), faces=surface.faces, strips=surface.strips)
     work.cell_data["source_cell"] = np.arange(work.n_cells)
     polygons_split = int(np.sum(sizes > 3)) + int(surface.n_strips)
     if not work.is_all_triangles:
@@ -177,6 +182,30 @@ def _triangles_of(mesh: pv.DataSet):
     triangles = work.regular_faces.astype(np.int64) if work.n_cells else np.zeros((0, 3), np.int64)
     source = np.asarray(work.cell_data["source_cell"], dtype=np.int64)
     return np.asarray(work.points, dtype=float), triangles, source, given, polygons_split, surface
+
+
+def _finite_points(surface: pv.PolyData) -> np.ndarray:
+    """The surface's points as a new float64 array, or a ValueError naming the first non-finite point."""
+    points = np.array(surface.points, dtype=float)
+    finite = np.isfinite(points).all(axis=1)
+    if not finite.all():
+        raise ValueError(f"mesh has {int(np.sum(~finite))} points with NaN or inf coordinates "
+                         f"(first: point {int(np.argmax(~finite))})")
+    return points
+
+
+def _check_indices(cells, offsets: np.ndarray, first_cell: int, n_points: int, kind: str) -> None:
+    """Raise ValueError naming the first cell of ``cells`` (a vtkCellArray) whose point index is
+    outside ``[0, n_points)``; one min and one max over the connectivity when all are in range."""
+    connectivity = vtk_to_numpy(cells.GetConnectivityArray())
+    if len(connectivity) == 0 or (connectivity.min() >= 0 and connectivity.max() < n_points):
+        return
+    position = int(np.argmax((connectivity < 0) | (connectivity >= n_points)))
+    cell = int(np.searchsorted(offsets, position, side="right")) - 1
+    raise ValueError(
+        f"{kind} {first_cell + cell} names point {int(connectivity[position])}, but the mesh has "
+        f"{n_points} points (valid indices 0 to {n_points - 1})"
+    )
 
 
 def position_groups(columns: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
