@@ -19,7 +19,8 @@ meets when the object is framed):
   memory, in a fresh process.
 
 Run: ``python benchmarks/bench_raster.py [--repeat 5] [--quick] [--big] [--json FILE]``.
-Prints medians and ratios (the machine is shared and noisy: quote the ratios).
+Prints medians and ratios (the machine is shared and noisy: quote the ratios). The
+contenders of each scene are timed round-robin, one call of each per round.
 """
 
 from __future__ import annotations
@@ -86,13 +87,21 @@ print(f"{{scene.surfaces[0].prepared.triangles.shape[0]}} {{prepared - start:.2f
 
 def median_time(function, repeat: int) -> float:
     """Median wall time of ``repeat`` calls after one warm-up call."""
-    function()
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
+    return median_times({"only": function}, repeat)["only"]
+
+
+def median_times(functions: dict, repeat: int) -> dict:
+    """Median wall time of each function, timed round-robin (one call of each per round, after
+    one warm-up call each), so that a load arriving mid-way weighs on every contender alike."""
+    for function in functions.values():
         function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+    times = {name: [] for name in functions}
+    for _ in range(repeat):
+        for name, function in functions.items():
+            start = time.perf_counter()
+            function()
+            times[name].append(time.perf_counter() - start)
+    return {name: statistics.median(values) for name, values in times.items()}
 
 
 def sphere_scene(mesh: pv.PolyData, footprint: str, *, light_position=(1.0, 1.2, 2.0)) -> Scene:
@@ -195,13 +204,7 @@ def main(argv=None) -> None:
             moved = sphere_scene(mesh, footprint, light_position=(-1.5, 0.5, 2.0))
             moved = Scene(scene.surfaces, moved.lights, scene.camera, size=SIZE)  # same surfaces: relighting
             fragments = rasterize(scene)
-            row = {"mesh": label, "triangles": len(scene.surfaces[0].prepared.triangles), "footprint": footprint,
-                   "covered": int(fragments.coverage.sum()), "raster_s": median_time(lambda: rasterize(scene), repeat)}
-            for model in MODELS:
-                row[f"shade_{model}_s"] = median_time(lambda: shade_fragments(scene, fragments, model), repeat)
-                row[f"render_{model}_s"] = median_time(lambda: render(scene, model), repeat)
             resident = ResidentVTK(scene)
-            row["vtk_rerender_s"] = median_time(resident.frame, repeat)
             positions = [(1.0, 1.2, 2.0), (-1.5, 0.5, 2.0)]
 
             def vtk_relight():
@@ -209,10 +212,15 @@ def main(argv=None) -> None:
                 resident.lights[0].SetPosition(*positions[0])
                 resident.frame()
 
-            row["vtk_relight_s"] = median_time(vtk_relight, repeat)
+            contenders = {"raster_s": lambda: rasterize(scene), "vtk_rerender_s": resident.frame,
+                          "vtk_relight_s": vtk_relight, "vtk_whole_s": lambda: vtk_render(scene, "phong"),
+                          "relight_phong_s": lambda: shade_fragments(moved, fragments, "phong")}
+            for model in MODELS:
+                contenders[f"shade_{model}_s"] = lambda model=model: shade_fragments(scene, fragments, model)
+                contenders[f"render_{model}_s"] = lambda model=model: render(scene, model)
+            row = {"mesh": label, "triangles": len(scene.surfaces[0].prepared.triangles), "footprint": footprint,
+                   "covered": int(fragments.coverage.sum()), **median_times(contenders, repeat)}
             resident.close()
-            row["vtk_whole_s"] = median_time(lambda: vtk_render(scene, "phong"), repeat)
-            row["relight_phong_s"] = median_time(lambda: shade_fragments(moved, fragments, "phong"), repeat)
             results["rows"].append(row)
             print(f"{label:>5} {footprint:>9} {row['covered']:>9,} {row['raster_s']:>7.3f} "
                   f"{row['render_flat_s']:>6.3f} {row['render_gouraud_s']:>7.3f} {row['render_phong_s']:>6.3f} "

@@ -405,9 +405,11 @@ def shade_samples(start, stop, model, surface_id, face_id, front, position_weigh
         d0 = d1 = d2 = 0.0
         s0 = s1 = s2 = 0.0
         lit = flags[surface, 0] or flags[surface, 1]
+        px = py = pz = nx = ny = nz = vx = vy = vz = wa = wb = wc = 0.0
+        if model != FLAT:  # flat's weights may be an empty array: never read them
+            wa, wb, wc = weights[f, 0], weights[f, 1], weights[f, 2]
         if model == PHONG and lit:
             pa, pb, pc = position_weights[f, 0], position_weights[f, 1], position_weights[f, 2]
-            wa, wb, wc = weights[f, 0], weights[f, 1], weights[f, 2]
             px = pa * points[a, 0] + pb * points[b, 0] + pc * points[c3, 0]
             py = pa * points[a, 1] + pb * points[b, 1] + pc * points[c3, 1]
             pz = pa * points[a, 2] + pb * points[b, 2] + pc * points[c3, 2]
@@ -419,37 +421,26 @@ def shade_samples(start, stop, model, surface_id, face_id, front, position_weigh
             scale = (1.0 / length if front[f] else -1.0 / length) if 0.0 < length < math.inf else 0.0
             nx, ny, nz = nx * scale, ny * scale, nz * scale
             vx, vy, vz = _view(px, py, pz, view, view_from_eye)
-            for li in range(n_lights):
+        for li in range(n_lights if lit else 0):
+            if model == PHONG:  # the model, here
                 dw, sw = _light_weights(px, py, pz, nx, ny, nz, vx, vy, vz, li, kind, vector, coefficients, clamp,
                                         shininess[surface], blinn[surface], flags[surface, 0], flags[surface, 1],
                                         flags[surface, 2])
-                if shadowed:
-                    dw *= visibility[li, f]
-                    sw *= visibility[li, f]
-                d0 += dw * (radiance[li, 0] * kd[surface, 0])
-                d1 += dw * (radiance[li, 1] * kd[surface, 1])
-                d2 += dw * (radiance[li, 2] * kd[surface, 2])
-                s0 += sw * (radiance[li, 0] * ks[surface, 0])
-                s1 += sw * (radiance[li, 1] * ks[surface, 1])
-                s2 += sw * (radiance[li, 2] * ks[surface, 2])
-        elif lit:
-            for li in range(n_lights):
-                if model == FLAT:
-                    dw, sw = front_weights[face, 2 * li], front_weights[face, 2 * li + 1]
-                else:
-                    table = front_weights if front[f] else back_weights
-                    wa, wb, wc = weights[f, 0], weights[f, 1], weights[f, 2]
-                    dw = wa * table[a, 2 * li] + wb * table[b, 2 * li] + wc * table[c3, 2 * li]
-                    sw = wa * table[a, 2 * li + 1] + wb * table[b, 2 * li + 1] + wc * table[c3, 2 * li + 1]
-                if shadowed:
-                    dw *= visibility[li, f]
-                    sw *= visibility[li, f]
-                d0 += dw * (radiance[li, 0] * kd[surface, 0])
-                d1 += dw * (radiance[li, 1] * kd[surface, 1])
-                d2 += dw * (radiance[li, 2] * kd[surface, 2])
-                s0 += sw * (radiance[li, 0] * ks[surface, 0])
-                s1 += sw * (radiance[li, 1] * ks[surface, 1])
-                s2 += sw * (radiance[li, 2] * ks[surface, 2])
+            elif model == FLAT:  # the face's weights
+                dw, sw = front_weights[face, 2 * li], front_weights[face, 2 * li + 1]
+            else:  # the vertices' weights, interpolated (negated-normal copies on back faces)
+                table = front_weights if front[f] else back_weights
+                dw = wa * table[a, 2 * li] + wb * table[b, 2 * li] + wc * table[c3, 2 * li]
+                sw = wa * table[a, 2 * li + 1] + wb * table[b, 2 * li + 1] + wc * table[c3, 2 * li + 1]
+            if shadowed:
+                dw *= visibility[li, f]
+                sw *= visibility[li, f]
+            d0 += dw * (radiance[li, 0] * kd[surface, 0])
+            d1 += dw * (radiance[li, 1] * kd[surface, 1])
+            d2 += dw * (radiance[li, 2] * kd[surface, 2])
+            s0 += sw * (radiance[li, 0] * ks[surface, 0])
+            s1 += sw * (radiance[li, 1] * ks[surface, 1])
+            s2 += sw * (radiance[li, 2] * ks[surface, 2])
         ambient[f, 0], ambient[f, 1], ambient[f, 2] = ambient_rgb[surface, 0], ambient_rgb[surface, 1], ambient_rgb[surface, 2]
         diffuse[f, 0], diffuse[f, 1], diffuse[f, 2] = d0, d1, d2
         specular[f, 0], specular[f, 1], specular[f, 2] = s0, s1, s2
