@@ -257,6 +257,10 @@ def _compare(args) -> int:
     json_path = check_file_target(args.json_path, "--json") if args.json_path else out.with_suffix(".json")
     if not args.json_path:
         check_file_target(json_path, "the JSON path (--out with .json)")
+    if args.size:  # the memory budget on the size alone, before a mesh is read or a window opened
+        from shadekit.limits import COMPARE_BYTES_PER_PIXEL, check_frame
+
+        check_frame(*args.size, bytes_per_pixel=COMPARE_BYTES_PER_PIXEL, what="comparison")
     from shadekit.compare import compare
     from shadekit.scenes import default_scene, mesh_scene
 

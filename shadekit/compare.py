@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from shadekit import fields
+from shadekit.limits import BYTES_PER_PIXEL, COMPARE_BYTES_PER_PIXEL, check_scene
 from shadekit.plan import plan as make_plan
 from shadekit.plots.images import add_signed_colorbar, image_panels, signed_difference
 from shadekit.scene import DirectionalLight, Material, PointLight, Scene, Surface
@@ -260,6 +261,11 @@ def compare(scene: Scene) -> Comparison:
     >>> sorted(result.images)[:2]
     ['shadekit_flat', 'shadekit_gouraud']
     """
+    if not isinstance(scene, Scene):
+        raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
+    # The memory budget, before any window or buffer: the largest stage (shadekit's frame, or the
+    # 3 x 3 figure's window) while the panels are held.
+    check_scene(scene, bytes_per_pixel=max(BYTES_PER_PIXEL, COMPARE_BYTES_PER_PIXEL), what="comparison")
     images = {f"vtk_{m}": vtk_render(scene, m) for m in ("flat", "gouraud", "phong")}
     current_plan = make_plan(scene)
     images["shadekit_flat"] = render_fields(scene, shade(scene, "flat", plan=current_plan), fields.FLAT_RGB)

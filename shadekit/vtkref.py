@@ -21,6 +21,7 @@ import vtk  # noqa: E402
 from shadekit import fields  # noqa: E402
 from shadekit._validate import as_choice  # noqa: E402
 from shadekit.geometry.distance import point_triangle_distance  # noqa: E402
+from shadekit.limits import VTK_BYTES_PER_PIXEL, check_scene  # noqa: E402
 from shadekit.scene import PointLight, Scene  # noqa: E402
 
 __all__ = ["VTKFidelityWarning", "apply_material", "surface_actor", "surface_mesh", "fidelity_warnings", "screenshot", "vtk_light", "vtk_render",
@@ -68,6 +69,7 @@ def scene_plotter(scene: Scene) -> pv.Plotter:
     ([40, 30], 35.0)
     >>> plotter.close()
     """
+    check_scene(scene, bytes_per_pixel=VTK_BYTES_PER_PIXEL, what="VTK window")  # before the window exists
     width, height = scene.size
     plotter = pv.Plotter(off_screen=True, window_size=[width, height], lighting="none")
     plotter.render_window.SetMultiSamples(0)

@@ -31,6 +31,7 @@ from __future__ import annotations
 import numpy as np
 
 from shadekit._threads import run_chunks
+from shadekit.limits import check_scene
 from shadekit.raster import kernels
 from shadekit.raster.fragments import NONE as _NONE, Fragments, LayeredFragments, ScreenTriangles
 from shadekit.raster.fragments import resolve as _resolve, resolve_barycentric
@@ -159,6 +160,7 @@ def rasterize_with_weights(scene: Scene, *, perspective_correct: bool = True, sc
     ``fragments.barycentric`` (flat shading reads none). Returns ``(fragments, linear)``,
     ``linear`` (H, W, 3) or None.
     """
+    check_scene(scene)  # refuse a frame above the memory budget before allocating it (shadekit.limits)
     width, height = scene.size
     screen, band_start, band_triangles = _screen_triangles(scene)
     depth = np.empty(height * width)
@@ -285,6 +287,7 @@ def rasterize_layers(scene: Scene, *, perspective_correct: bool = True) -> Layer
     True
     """
     _check_arguments(scene, perspective_correct)
+    check_scene(scene, layers=True)  # the memory budget (shadekit.limits)
     width, height = scene.size
     screen, band_start, band_triangles = _screen_triangles(scene)
     args = (screen.window_x, screen.window_y, screen.depth, screen.triangles, band_start, band_triangles,
