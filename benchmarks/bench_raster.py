@@ -18,7 +18,7 @@ meets when the object is framed):
 - with ``--big``: 10 M triangles, Scene + first Phong render, and the peak resident
   memory, in a fresh process.
 
-Run: ``python benchmarks/bench_raster.py [--repeat 5] [--quick] [--big] [--json FILE]``.
+Run: ``python benchmarks/bench_raster.py [--repeat 5] [--quick] [--big] [--json FILE] [--markdown FILE]``.
 Prints medians and ratios (the machine is shared and noisy: quote the ratios). The
 contenders of each scene are timed round-robin, one call of each per round.
 """
@@ -173,12 +173,50 @@ def big_run() -> dict:
             "rss_after_mesh_mb": float(before), "peak_rss_mb": float(peak), "mesh_mb": int(mesh_bytes) / 2**20}
 
 
+def markdown(results: dict) -> str:
+    """The results as the Markdown tables of docs/engine.md."""
+    lines = [f"Machine: {results['machine']}; {results['size'][0]} x {results['size'][1]} pixels, median of "
+             f"{results['repeat']} (contenders timed round-robin). Seconds; ratios are shadekit over VTK's "
+             "re-render of resident geometry.", "",
+             "| triangles | footprint | covered px | raster | flat | Gouraud | Phong | VTK re-render | VTK whole | "
+             "relight (Phong) | VTK relight | flat / Gouraud | Gouraud / Phong | Phong / VTK | relight / VTK |",
+             "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for row in results["rows"]:
+        lines.append(
+            f"| {row['triangles']:,} | {row['footprint']} | {row['covered']:,} | {row['raster_s']:.3f} | "
+            f"{row['render_flat_s']:.3f} | {row['render_gouraud_s']:.3f} | {row['render_phong_s']:.3f} | "
+            f"{row['vtk_rerender_s']:.3f} | {row['vtk_whole_s']:.3f} | {row['relight_phong_s']:.3f} | "
+            f"{row['vtk_relight_s']:.3f} | {row['render_flat_s'] / row['render_gouraud_s']:.2f} | "
+            f"{row['render_gouraud_s'] / row['render_phong_s']:.2f} | "
+            f"{row['render_phong_s'] / row['vtk_rerender_s']:.2f} | "
+            f"{row['relight_phong_s'] / row['vtk_relight_s']:.2f} |")
+    lines.append("")
+    if "preparation" in results:
+        prep = results["preparation"]
+        lines.append(f"- Preparation of {prep['mesh']} triangles without normals (`Scene(...)`): "
+                     f"{prep['shadekit_s']:.2f} s; `vtkPolyDataNormals` with consistency and splitting: "
+                     f"{prep['vtk_normals_s']:.2f} s (ratio {prep['shadekit_s'] / prep['vtk_normals_s']:.2f}).")
+    if "first_call" in results:
+        first = results["first_call"]
+        lines.append(f"- First Phong render in a fresh process: {first['cold_phong_s']:.1f} s with an empty numba "
+                     f"cache (flat and Gouraud then {first['cold_flat_gouraud_s']:.1f} s more), "
+                     f"{first['cached_phong_s']:.2f} s from the on-disk cache (import {first['import_s']:.1f} s apart).")
+    if "big" in results:
+        big = results["big"]
+        lines.append(f"- {big['triangles']:,} triangles (a {big['mesh_mb']:.0f} MB mesh): `Scene(...)` "
+                     f"{big['scene_s']:.1f} s + first Phong render {big['first_phong_s']:.1f} s = "
+                     f"{big['scene_s'] + big['first_phong_s']:.1f} s; peak resident memory {big['peak_rss_mb']:.0f} MB "
+                     f"({big['rss_after_mesh_mb']:.0f} MB of it after pyvista built the mesh).")
+    return "\n".join(lines) + "\n"
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--quick", action="store_true", help="only the 20k mesh, 3 repeats, no cold start")
     parser.add_argument("--big", action="store_true", help="also 10 M triangles in a fresh process")
     parser.add_argument("--json", help="write the results here")
+    parser.add_argument("--markdown", help="write docs/engine.md's tables here")
     args = parser.parse_args(argv)
     repeat = 3 if args.quick else args.repeat
     results = {"machine": f"{platform.platform()}, {os.cpu_count()} CPUs, numba {numba.__version__} "
@@ -243,6 +281,9 @@ def main(argv=None) -> None:
     if args.json:
         with open(args.json, "w") as handle:
             json.dump(results, handle, indent=1)
+    if args.markdown:
+        with open(args.markdown, "w") as handle:
+            handle.write(markdown(results))
 
 
 if __name__ == "__main__":
