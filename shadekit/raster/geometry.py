@@ -48,7 +48,7 @@ class SceneGeometry:
         prepared = [ref().prepared for ref in self.surface_refs]
         if len(prepared) == 1:
             return _contiguous(prepared[0].face_centroids, np.float64)
-        return np.concatenate([p.face_centroids for p in prepared]).astype(np.float64, copy=False)
+        return _contiguous(np.concatenate([p.face_centroids for p in prepared]), np.float64)
 
     @property
     def n_faces(self) -> int:
@@ -60,7 +60,11 @@ class SceneGeometry:
 
 
 def _contiguous(array, dtype) -> np.ndarray:
-    return np.ascontiguousarray(array, dtype=dtype)
+    """A read-only C-contiguous view (the prepared arrays themselves stay as they are): the
+    kernels always see read-only geometry, so numba compiles each of them once."""
+    view = np.ascontiguousarray(array, dtype=dtype).view()
+    view.flags.writeable = False
+    return view
 
 
 def _build(surfaces) -> SceneGeometry:
@@ -73,9 +77,10 @@ def _build(surfaces) -> SceneGeometry:
                              _contiguous(only.triangles, np.int64), _contiguous(only.face_normals, np.float64),
                              face_offsets, point_offsets, tuple(weakref.ref(s) for s in surfaces))
     triangles = np.concatenate([p.triangles.astype(np.int64) + offset for p, offset in zip(prepared, point_offsets)])
-    return SceneGeometry(np.concatenate([p.points for p in prepared]).astype(np.float64, copy=False),
-                         np.concatenate([p.vertex_normals for p in prepared]).astype(np.float64, copy=False),
-                         triangles, np.concatenate([p.face_normals for p in prepared]).astype(np.float64, copy=False),
+    return SceneGeometry(_contiguous(np.concatenate([p.points for p in prepared]), np.float64),
+                         _contiguous(np.concatenate([p.vertex_normals for p in prepared]), np.float64),
+                         _contiguous(triangles, np.int64),
+                         _contiguous(np.concatenate([p.face_normals for p in prepared]), np.float64),
                          face_offsets, point_offsets, tuple(weakref.ref(s) for s in surfaces))
 
 

@@ -136,6 +136,7 @@ def _screen_triangles(scene: Scene) -> tuple[ScreenTriangles, np.ndarray, np.nda
             order = np.argsort(source, kind="stable")  # draw in face order, like OpenGL
             draw, source, clip_slot = draw[order], source[order], clip_slot[order]
         draw = np.ascontiguousarray(draw, dtype=np.int64)
+        draw.flags.writeable = False  # as the scene's geometry: one compiled setup_triangles
         no_codes = np.zeros(len(X), np.int64)  # every drawn corner is inside now
         kind, first_band, last_band = np.empty(len(draw), np.int8), np.empty(len(draw), np.int64), np.empty(
             len(draw), np.int64)
