@@ -260,7 +260,7 @@ def _label_anchors(model: str) -> np.ndarray:
 
 
 def plot_hexcones(filename=None, *, path_colours=DEFAULT_PATH_COLOURS, opacity: float = 0.45,
-                  window_size=(1600, 600)):
+                  window_size=(1600, 500)):
     """The HSV hexcone and the HLS double hexcone, side by side.
 
     Each solid is coloured by its own colours and drawn translucent so that
@@ -281,7 +281,7 @@ def plot_hexcones(filename=None, *, path_colours=DEFAULT_PATH_COLOURS, opacity: 
         The endpoints of the two interpolation paths.
     opacity : float, default 0.45
         Opacity of the solids.
-    window_size : (int, int), default (1600, 600)
+    window_size : (int, int), default (1600, 500)
         Image size in pixels. Each solid is seen from a side elevation
         (:data:`HEXCONE_VIEW`) and framed so that it, its apexes and its labels
         fill its half of the image (:func:`shadekit.scenes.fit_camera`).
