@@ -208,7 +208,7 @@ MUTANTS: tuple[Mutant, ...] = (
       "while q >= first and _in_front(z, depth[q]):", "while q >= first and z < depth[q]:",
       "fragment lists: an equal-depth later fragment stays behind", ("tests/test_depth_ties.py",)),
     M("R3", "raster", "shadekit/raster/kernels.py",
-      "wa, wb, wc = w0 * inv_w[a], w1 * inv_w[b], w2 * inv_w[c]", "wa, wb, wc = w0, w1, w2",
+      "wa, wb, wc = e0 * inv_wa, e1 * inv_wb, e2 * inv_wc", "wa, wb, wc = e0, e1, e2",
       "barycentrics not perspective-correct", ("tests/test_fragment_geometry.py",)),
     M("R4", "raster", "shadekit/raster/kernels.py",
       "if dy < 0 or (dy == 0 and dx * fill_rule > 0):", "if dy <= 0:",
