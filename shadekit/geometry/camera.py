@@ -125,7 +125,10 @@ def clipping_range(view: np.ndarray, points) -> tuple[float, float]:
     if far <= 0:
         raise ValueError("every point of the scene is behind the camera")
     near = max(float(depth.min()) * 0.99, far / 1000.0)
-    return round(near, 12), round(far, 12)
+    rounded = round(near, 12), round(far, 12)
+    # Rounded to 12 decimals (stable ranges for ordinary scenes), unless that collapses a tiny
+    # scene's range (1e-30 coordinates: near and far would both round to 0, then 0 / 0).
+    return rounded if 0 < rounded[0] < rounded[1] else (near, far)
 
 
 def world_to_screen(points, view: np.ndarray, projection: np.ndarray, size: tuple[int, int]) -> np.ndarray:

@@ -14,7 +14,11 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 
 from shadekit.geometry.normals import CHUNK, _cross, _dot, face_geometry, normalize, vertex_normals
 
-__all__ = ["PreparedMesh", "PreparationReport", "prepare_mesh", "split_creases", "weld_points"]
+#: Coordinates beyond this magnitude are refused: squared areas grow with the fourth power of
+#: the coordinates, and 1e50 ** 4 = 1e200 is still far from float64's 1.8e308.
+MAX_COORDINATE = 1e50
+
+__all__ = ["MAX_COORDINATE", "PreparedMesh", "PreparationReport", "prepare_mesh", "split_creases", "weld_points"]
 
 
 @dataclass(frozen=True)
@@ -191,6 +195,11 @@ def _finite_points(surface: pv.PolyData) -> np.ndarray:
     if not finite.all():
         raise ValueError(f"mesh has {int(np.sum(~finite))} points with NaN or inf coordinates "
                          f"(first: point {int(np.argmax(~finite))})")
+    if len(points) and np.abs(points).max() > MAX_COORDINATE:
+        huge = np.abs(points).max(axis=1) > MAX_COORDINATE
+        raise ValueError(f"mesh has {int(np.sum(huge))} points with a coordinate beyond +-{MAX_COORDINATE:g} "
+                         f"(first: point {int(np.argmax(huge))}, {points[int(np.argmax(huge))].tolist()}); "
+                         "face areas and normal lengths (fourth powers of coordinates) would overflow: rescale the mesh")
     return points
 
 

@@ -361,7 +361,7 @@ def pixel_shadows(scene: Scene, positions, coverage, *, method: str = "zpass", l
         for row, index in enumerate(chosen):
             t0 = time.perf_counter()
             volume = volumes[row] if volumes is not None else shadow_volume(scene, scene.lights[index], region=extra)
-            if not np.all((points.min(axis=0) >= volume.region[0] - 1e-9 * scale)
+            if len(points) and not np.all((points.min(axis=0) >= volume.region[0] - 1e-9 * scale)
                           & (points.max(axis=0) <= volume.region[1] + 1e-9 * scale)):
                 notes.append(f"light {index}: some positions lie outside the region the volume is exact in")
             notes += [f"light {index}: {note}" for note in volume.notes if not volume.reliable]
