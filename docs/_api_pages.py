@@ -32,6 +32,7 @@ MODULES = (
     ("shadekit.bench", "Accuracy against time."),
     ("shadekit.accessor", "The ``mesh.shadekit`` accessor on pyvista data sets."),
     ("shadekit.cli", "The ``shadekit`` command."),
+    ("shadekit.limits", "The memory budget: a frame above it is refused before allocation."),
     ("shadekit.fields", "Names of the fields shadekit writes on pyvista data sets."),
 )
 

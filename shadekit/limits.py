@@ -24,8 +24,7 @@ import os
 import re
 
 __all__ = ["MemoryBudgetError", "available_memory", "check_frame", "check_scene", "frame_bytes",
-           "memory_budget", "parse_bytes", "set_memory_budget", "BYTES_PER_PIXEL", "LAYER_BYTES_PER_PIXEL", "VTK_BYTES_PER_PIXEL",
-           "COMPARE_BYTES_PER_PIXEL"]
+           "memory_budget", "parse_bytes", "set_memory_budget"]
 
 #: shadekit's frame, per pixel: z-buffer (float64 depth + int64 primitive, 16), the resolve
 #: (perspective and screen-linear barycentrics 2 x 24, face and surface ids 16, flags 2) and the
