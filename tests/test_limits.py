@@ -63,3 +63,13 @@ def test_a_huge_compare_is_refused_at_once(capsys):
     message = raised.value.code
     assert message.startswith("shadekit compare: a 20000 x 20000 comparison needs about ")
     assert "above the memory budget of" in message and "not tiled" in message
+
+
+@pytest.mark.parametrize("sweep", ["accuracy", "transparency"])
+def test_the_sweeps_refuse_a_huge_frame_before_any_work(tmp_path, sweep):
+    start = time.perf_counter()
+    with pytest.raises(SystemExit) as raised:
+        main(["bench", sweep, "--out", str(tmp_path / "out"), "--size", "20000", "20000", "--no-progress"])
+    assert time.perf_counter() - start < 5  # the scene is built (triangles counted), nothing rendered
+    assert raised.value.code.startswith(f"shadekit bench {sweep}: a 20000 x 20000 ")
+    assert not (tmp_path / "out").exists()

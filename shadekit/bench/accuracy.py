@@ -46,6 +46,7 @@ import pyvista as pv
 from shadekit.bench.records import Progress, SweepRun, as_count, json_safe, machine, runs_from_json, time_calls
 from shadekit.geometry.camera import pixel_ray_ends
 from shadekit.lighting import illuminate, view_vectors
+from shadekit.limits import check_scene
 from shadekit.scene import Camera, Material, PointLight, Scene, Surface
 from shadekit.shading.fragment import MODELS, render
 
@@ -740,6 +741,7 @@ def run_accuracy_sweep(out_dir, *, levels=DEFAULT_LEVELS, size: tuple[int, int] 
 
     bar = Progress(1 + len(levels) * len(models) * (1 + repeats), stream=stream, enabled=progress)
     reference_scene = accuracy_scene(levels[0], size=size, ellipsoid=ellipsoid)  # validates size
+    check_scene(reference_scene)  # the memory budget, before the reference's rays (shadekit.limits)
     warm_up = accuracy_scene(4, size=(32, 24), ellipsoid=ellipsoid)
     for model in models:  # numba's compile or cache load, before anything is timed
         render(warm_up, model)

@@ -64,6 +64,7 @@ import numpy as np
 from shadekit.bench.accuracy import ReferenceImage, measure_errors
 from shadekit.bench.records import Progress, SweepRun, as_count, json_safe, machine, runs_from_json, time_calls
 from shadekit.lighting import illuminate
+from shadekit.limits import check_scene
 from shadekit.scene import Scene
 from shadekit.transparency import render_transparent
 from shadekit.transparency.refraction import primary_rays, refract, trace_refraction
@@ -490,6 +491,7 @@ def run_transparency_sweep(out_dir, *, levels=DEFAULT_LEVELS, plane_levels=DEFAU
         1 + repeats)
     bar = Progress(steps, stream=stream, enabled=progress)
     first_scene = glass_sphere(size=size, resolution=levels[0])  # validates size
+    check_scene(first_scene, layers=True)  # the memory budget, before any layer list (shadekit.limits)
     warm_up = glass_sphere(size=(24, 24), resolution=8)
     for method in sphere_methods:  # numba's compile or cache load, before anything is timed
         _CALLS[method](warm_up)
