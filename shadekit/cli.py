@@ -7,7 +7,11 @@ where). ``shadekit hexcone --out FILE.png`` draws the HSV hexcone and the HLS do
 hexcone. ``shadekit bench accuracy [--out DIR]`` sweeps tessellation levels x
 {flat, Gouraud, Phong} against an exact ray-cast ellipsoid and writes CSV, JSON and
 the error-against-time figure; ``shadekit bench transparency [--out DIR]`` does the same for
-ordered and painter's compositing and the refraction tracer.
+ordered and painter's compositing and the refraction tracer; both take ``--workers N`` (a
+local Dask cluster) or ``--scheduler ADDRESS`` (an existing one). ``shadekit render MESH
+--model phong --out FILE.png`` renders one picture; ``--orbit N --out DIR`` renders N frames
+of a light orbiting the mesh, in parallel with ``--workers`` or ``--scheduler``, and an
+animated GIF.
 """
 
 from __future__ import annotations
@@ -214,6 +218,7 @@ def _parser() -> argparse.ArgumentParser:
     accuracy.add_argument("--size", nargs=2, type=int, metavar=("W", "H"), help="image size in pixels")
     accuracy.add_argument("--repeats", type=_positive_int, help="timed calls per run (median reported)")
     accuracy.add_argument("--no-progress", action="store_true", help="no progress bar")
+    _add_engine(accuracy)
     transparency = bench_commands.add_parser(
         "transparency", parents=[debug], help="ordered / painter's compositing and refraction: error against exact references, time")
     transparency.add_argument("--out", default="transparency", help="folder for the CSV, JSON and figure")
@@ -221,9 +226,51 @@ def _parser() -> argparse.ArgumentParser:
     transparency.add_argument("--size", nargs=2, type=int, metavar=("W", "H"), help="image size in pixels")
     transparency.add_argument("--repeats", type=_positive_int, help="timed calls per run (median reported)")
     transparency.add_argument("--no-progress", action="store_true", help="no progress bar")
+    _add_engine(transparency)
+    render = commands.add_parser("render", parents=[debug],
+                                 help="one picture of a mesh, or N frames of a light orbiting it (and a GIF)")
+    render.add_argument("mesh", help="a mesh file pyvista can read")
+    render.add_argument("--model", default="phong", choices=("flat", "gouraud", "phong"), help="shading model")
+    render.add_argument("--out", required=True,
+                        help="PNG path; with --orbit, a folder for frame_000.png ... and orbit.gif")
+    render.add_argument("--size", nargs=2, type=int, metavar=("W", "H"), help="image size in pixels (400 400)")
+    render.add_argument("--orbit", type=_positive_int, metavar="N",
+                        help="render N frames of the light orbiting the mesh about the view-up axis")
+    render.add_argument("--weld", action="store_true", help="merge coincident points (texture seams)")
+    render.add_argument("--no-progress", action="store_true", help="no progress bar")
+    _add_engine(render)
     hexcone = commands.add_parser("hexcone", parents=[debug], help="the HSV hexcone and the HLS double hexcone, side by side")
     hexcone.add_argument("--out", default="hexcone.png", help="figure path (PNG)")
     return parser
+
+
+def _add_engine(parser) -> None:
+    engine = parser.add_mutually_exclusive_group()
+    engine.add_argument("--workers", type=_positive_int, metavar="N",
+                        help="run on a local Dask cluster of N single-threaded worker processes")
+    engine.add_argument("--scheduler", metavar="ADDRESS", help="run on the Dask cluster at ADDRESS (tcp://host:8786)")
+
+
+def _render(args) -> int:
+    size = tuple(args.size) if args.size else (400, 400)
+    out = check_folder_target(args.out, "--out") if args.orbit else check_file_target(args.out, "--out")
+    from shadekit.limits import check_frame
+
+    check_frame(*size, what="frame")  # the memory budget on the size alone, before the mesh is read
+    from shadekit.render_batch import render_orbit, render_picture
+
+    mesh = read_mesh(args.mesh)
+    try:
+        if not args.orbit:
+            render_picture(mesh, out, model=args.model, size=size, weld=args.weld)
+            print(f"wrote {out}")
+            return 0
+        paths, gif = render_orbit(mesh, out, args.orbit, model=args.model, size=size, weld=args.weld,
+                                  workers=args.workers, scheduler=args.scheduler, progress=not args.no_progress)
+    except ValueError as error:
+        raise ValueError(f"mesh file {args.mesh!r}: {error}") from None
+    print(f"wrote {len(paths)} frames and {gif}")
+    return 0
 
 
 def _hexcone(args) -> int:
@@ -245,7 +292,8 @@ def _bench(args) -> int:
 
     options = {name: value for name, value in (("levels", tuple(args.levels) if args.levels else None),
                                                ("size", tuple(args.size) if args.size else None),
-                                               ("repeats", args.repeats)) if value is not None}
+                                               ("repeats", args.repeats), ("workers", args.workers),
+                                               ("scheduler", args.scheduler)) if value is not None}
     sweep = run_sweep(out, progress=not args.no_progress, **options)
     print(sweep.table())
     print(f"wrote {sweep.csv_path}, {sweep.json_path} and {sweep.figure_path}")
@@ -315,7 +363,7 @@ def main(argv: list[str] | None = None) -> int:
     """
     args = _parser().parse_args(argv)
     command = args.command if args.command != "bench" else f"bench {args.bench_command}"
-    run = {"compare": _compare, "hexcone": _hexcone, "bench": _bench}[args.command]
+    run = {"compare": _compare, "hexcone": _hexcone, "bench": _bench, "render": _render}[args.command]
     try:
         return run(args)
     except (ValueError, TypeError, OSError) as error:  # bad input: one line, not a traceback

@@ -44,6 +44,7 @@ import numpy as np
 import pyvista as pv
 
 from shadekit.bench.records import Progress, SweepRun, as_count, json_safe, machine, runs_from_json, time_calls
+from shadekit.distributed import task_runner
 from shadekit.geometry.camera import pixel_ray_ends
 from shadekit.lighting import illuminate, view_vectors
 from shadekit.limits import check_scene
@@ -668,9 +669,41 @@ def _time_renders(scene: Scene, models, repeats: int, bar: Progress, label: str)
     return time_calls({model: (lambda model=model: render(scene, model)) for model in models}, repeats, bar, label)
 
 
+def _accuracy_level(n_lat, size, ellipsoid, models, repeats, reference, bar=None) -> list:
+    """The runs of one tessellation level (a task: here, or on a Dask worker)."""
+    if bar is None:  # on a worker: compile or load the kernels before anything is timed (once per process)
+        _warm_up(ellipsoid, models)
+        bar = Progress(1, enabled=False)
+    scene = accuracy_scene(n_lat, size=size, ellipsoid=ellipsoid)
+    prepared = scene.surfaces[0].prepared
+    timed = _time_renders(scene, models, repeats, bar, f"n_lat={n_lat}")
+    runs = []
+    for model in models:
+        frame, first, times = timed[model]
+        errors = measure_errors(frame.rgb, frame.coverage, reference)
+        runs.append(AccuracyRun(
+            model=model, n_lat=n_lat, n_lon=2 * n_lat, triangles=len(prepared.triangles),
+            vertices=len(prepared.points), time_s=float(np.median(times)), time_min_s=float(min(times)),
+            times_s=tuple(times),
+            first_call_s=first, **errors))
+    return runs
+
+
+_WARM: set = set()
+
+
+def _warm_up(ellipsoid, models) -> None:
+    """numba's compile or cache load for ``models``, once per process."""
+    for model in models:
+        if model not in _WARM:
+            render(accuracy_scene(4, size=(32, 24), ellipsoid=ellipsoid), model)
+            _WARM.add(model)
+
+
 def run_accuracy_sweep(out_dir, *, levels=DEFAULT_LEVELS, size: tuple[int, int] = DEFAULT_SIZE,
                        models=MODELS, repeats: int = 5, ellipsoid: Ellipsoid = Ellipsoid(),
-                       progress: bool = True, figure: bool = True, stream=None) -> AccuracySweep:
+                       progress: bool = True, figure: bool = True, stream=None, workers: int | None = None,
+                       scheduler: str | None = None) -> AccuracySweep:
     """Sweep tessellation levels x shading models against the exact reference; write CSV, JSON, figure.
 
     Every model first renders a tiny scene once (numba's compile, or its load from
@@ -705,6 +738,12 @@ def run_accuracy_sweep(out_dir, *, levels=DEFAULT_LEVELS, size: tuple[int, int] 
         Write the figure (:func:`plot_accuracy`) when ``out_dir`` is given.
     stream : file-like or None, keyword-only
         Where the progress bar goes; ``sys.stderr`` when None.
+    workers : int or None, keyword-only
+        Run the levels on a new local Dask cluster of this many single-threaded worker
+        processes (:func:`shadekit.distributed.task_runner`); the rows are the serial
+        run's (timings aside).
+    scheduler : str or None, keyword-only
+        Run the levels on the existing Dask cluster at this address instead.
 
     Returns
     -------
@@ -742,24 +781,20 @@ def run_accuracy_sweep(out_dir, *, levels=DEFAULT_LEVELS, size: tuple[int, int] 
     bar = Progress(1 + len(levels) * len(models) * (1 + repeats), stream=stream, enabled=progress)
     reference_scene = accuracy_scene(levels[0], size=size, ellipsoid=ellipsoid)  # validates size
     check_scene(reference_scene)  # the memory budget, before the reference's rays (shadekit.limits)
-    warm_up = accuracy_scene(4, size=(32, 24), ellipsoid=ellipsoid)
-    for model in models:  # numba's compile or cache load, before anything is timed
-        render(warm_up, model)
+    if workers is None and scheduler is None:
+        _warm_up(ellipsoid, models)  # numba's compile or cache load, before anything is timed
     reference = reference_render(reference_scene, ellipsoid)
     bar.update("reference")
     runs = []
-    for n_lat in levels:
-        scene = accuracy_scene(n_lat, size=size, ellipsoid=ellipsoid)
-        prepared = scene.surfaces[0].prepared
-        timed = _time_renders(scene, models, repeats, bar, f"n_lat={n_lat}")
-        for model in models:
-            frame, first, times = timed[model]
-            errors = measure_errors(frame.rgb, frame.coverage, reference)
-            runs.append(AccuracyRun(
-                model=model, n_lat=n_lat, n_lon=2 * n_lat, triangles=len(prepared.triangles),
-                vertices=len(prepared.points), time_s=float(np.median(times)), time_min_s=float(min(times)),
-                times_s=tuple(times),
-                first_call_s=first, **errors))
+    if workers is None and scheduler is None:
+        for n_lat in levels:
+            runs += _accuracy_level(n_lat, size, ellipsoid, models, repeats, reference, bar)
+    else:  # one task per level on Dask workers; rows in level order, as above
+        with task_runner(workers, scheduler) as run:
+            tasks = [(n_lat, size, ellipsoid, models, repeats, reference) for n_lat in levels]
+            for level_runs in run(_accuracy_level, tasks,
+                                  on_done=lambda i: bar.skip(len(models) * (1 + repeats), f"n_lat={levels[i]}")):
+                runs += level_runs
 
     metadata = {
         "experiment": "shading accuracy against time on an analytic ellipsoid (shadekit.bench.accuracy)",

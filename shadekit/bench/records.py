@@ -71,12 +71,17 @@ def runs_from_json(entries, run_type) -> tuple:
 class Progress:
     """A plain text progress bar on a stream (stderr): ``[#####.....] 5/10 label  3.2 s``."""
 
-    def __init__(self, total: int, *, stream=None, enabled: bool = True, width: int = 28):
-        self.total, self.done, self.width = total, 0, width
+    def __init__(self, total: int, *, stream=None, enabled: bool = True, width: int = 28, name: str = "accuracy"):
+        self.total, self.done, self.width, self.name = total, 0, width, name
         self.stream = sys.stderr if stream is None else stream
         self.enabled = enabled
         self.start = time.perf_counter()
         self._last_length = 0
+
+    def skip(self, steps: int, label: str) -> None:
+        """Count ``steps`` steps done at once (a task finished elsewhere) and redraw with ``label``."""
+        self.done += steps - 1
+        self.update(label)
 
     def update(self, label: str) -> None:
         """Count one step done and redraw with ``label``."""
@@ -84,7 +89,7 @@ class Progress:
         if not self.enabled:
             return
         filled = int(round(self.width * self.done / self.total))
-        text = (f"accuracy [{'#' * filled}{'.' * (self.width - filled)}] {self.done}/{self.total} "
+        text = (f"{self.name} [{'#' * filled}{'.' * (self.width - filled)}] {self.done}/{self.total} "
                 f"{label}  {time.perf_counter() - self.start:.1f} s")
         padding = " " * max(0, self._last_length - len(text))
         self._last_length = len(text)

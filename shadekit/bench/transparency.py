@@ -63,6 +63,7 @@ import numpy as np
 
 from shadekit.bench.accuracy import ReferenceImage, measure_errors
 from shadekit.bench.records import Progress, SweepRun, as_count, json_safe, machine, runs_from_json, time_calls
+from shadekit.distributed import task_runner
 from shadekit.lighting import illuminate
 from shadekit.limits import check_scene
 from shadekit.scene import Scene
@@ -419,9 +420,67 @@ def _levels(values, name, minimum):
     return values
 
 
+SPHERE_METHODS, PLANE_METHODS = ("ordered", "painter", "traced"), ("ordered", "painter")
+_WARM: list = []
+
+
+def _warm_up() -> None:
+    """numba's compile or cache load for every method, once per process."""
+    if not _WARM:
+        warm_up = glass_sphere(size=(24, 24), resolution=8)
+        for method in SPHERE_METHODS:
+            _CALLS[method](warm_up)
+        _WARM.append(True)
+
+
+def _task(function, arguments):
+    """One sweep task on a Dask worker: warm up there first, no progress bar."""
+    _warm_up()
+    return function(*arguments, Progress(1, enabled=False))
+
+
+def _sphere_level(level, size, references, repeats, bar) -> list:
+    """The runs of one glass-sphere tessellation level."""
+    scene = glass_sphere(size=size, resolution=level)
+    bar.update(f"sphere {level} setup")
+    triangles = len(scene.surfaces[0].prepared.triangles)
+    timed = _time_methods(scene, SPHERE_METHODS, repeats, bar, f"sphere {level}")
+    ordered = timed["ordered"][0]
+    glass_covered = (np.asarray(ordered.layers.surface_id) == 0).any(axis=0)
+    painter_covered = (np.asarray(timed["painter"][0].layers.surface_id) == 0).any(axis=0)
+    traced_covered = _traced_sphere_coverage(scene)
+    comparisons = {
+        "ordered": (ordered.rgb, glass_covered, references.straight),
+        "painter": (timed["painter"][0].rgb, painter_covered, references.straight),
+        "traced": (timed["traced"][0].rgb, traced_covered, references.refracted),
+        "ordered_vs_refracted": (ordered.rgb, glass_covered, references.refracted),
+    }
+    runs = []
+    for method in METHODS:
+        rgb, covered, reference = comparisons[method]
+        errors = measure_errors(rgb, covered, reference)
+        runs.append(_run("glass_sphere", method, level, triangles, errors,
+                         timed["ordered" if method == "ordered_vs_refracted" else method]))
+    return runs
+
+
+def _plane_level(level, size, plane_reference, repeats, bar) -> list:
+    """The runs of one crossing-planes tessellation level."""
+    scene = crossing_planes(size=size, resolution=level)
+    triangles = len(scene.surfaces[0].prepared.triangles)
+    timed = _time_methods(scene, PLANE_METHODS, repeats, bar, f"planes {level}")
+    runs = []
+    for method in PLANE_METHODS:
+        frame = timed[method][0]
+        errors = measure_errors(frame.rgb, np.asarray(frame.layer_count) > 0, plane_reference)
+        runs.append(_run("crossing_planes", method, level, triangles, errors, timed[method]))
+    return runs
+
+
 def run_transparency_sweep(out_dir, *, levels=DEFAULT_LEVELS, plane_levels=DEFAULT_PLANE_LEVELS,
                            size: tuple[int, int] = DEFAULT_SIZE, repeats: int = 5, progress: bool = True,
-                           figure: bool = True, stream=None) -> TransparencySweep:
+                           figure: bool = True, stream=None, workers: int | None = None,
+                           scheduler: str | None = None) -> TransparencySweep:
     """Time ordered compositing, the painter's order and the refraction tracer against exact references.
 
     For each glass-sphere level (:func:`~shadekit.transparency.scenes.glass_sphere` with
@@ -456,6 +515,12 @@ def run_transparency_sweep(out_dir, *, levels=DEFAULT_LEVELS, plane_levels=DEFAU
     figure : bool, keyword-only
         Write the figure (:func:`plot_transparency`) when ``out_dir`` is given.
     stream : file-like or None, keyword-only
+    workers : int or None, keyword-only
+        Run the levels on a new local Dask cluster of this many single-threaded worker
+        processes (:func:`shadekit.distributed.task_runner`); the rows are the serial
+        run's (timings aside).
+    scheduler : str or None, keyword-only
+        Run the levels on the existing Dask cluster at this address instead.
 
     Returns
     -------
@@ -486,50 +551,34 @@ def run_transparency_sweep(out_dir, *, levels=DEFAULT_LEVELS, plane_levels=DEFAU
     if out is not None and out.exists() and not out.is_dir():
         raise ValueError(f"out_dir must be a directory, got the file {str(out)!r}")
 
-    sphere_methods, plane_methods = ("ordered", "painter", "traced"), ("ordered", "painter")
+    sphere_methods, plane_methods = SPHERE_METHODS, PLANE_METHODS
     steps = 1 + len(levels) * (1 + len(sphere_methods) * (1 + repeats)) + len(plane_methods) * len(plane_levels) * (
         1 + repeats)
     bar = Progress(steps, stream=stream, enabled=progress)
     first_scene = glass_sphere(size=size, resolution=levels[0])  # validates size
     check_scene(first_scene, layers=True)  # the memory budget, before any layer list (shadekit.limits)
-    warm_up = glass_sphere(size=(24, 24), resolution=8)
-    for method in sphere_methods:  # numba's compile or cache load, before anything is timed
-        _CALLS[method](warm_up)
+    serial = workers is None and scheduler is None
+    if serial:
+        _warm_up()  # numba's compile or cache load, before anything is timed
     bar.update("warm-up")
 
-    runs, references = [], None
-    for level in levels:
-        scene = first_scene if level == levels[0] else glass_sphere(size=size, resolution=level)
-        if references is None:  # the analytic sphere is the same at every level (checked by _fit_sphere)
-            references = sphere_references(scene)
-        bar.update(f"sphere {level} setup")
-        triangles = len(scene.surfaces[0].prepared.triangles)
-        timed = _time_methods(scene, sphere_methods, repeats, bar, f"sphere {level}")
-        ordered = timed["ordered"][0]
-        glass_covered = (np.asarray(ordered.layers.surface_id) == 0).any(axis=0)
-        painter_covered = (np.asarray(timed["painter"][0].layers.surface_id) == 0).any(axis=0)
-        traced_covered = _traced_sphere_coverage(scene)
-        comparisons = {
-            "ordered": (ordered.rgb, glass_covered, references.straight),
-            "painter": (timed["painter"][0].rgb, painter_covered, references.straight),
-            "traced": (timed["traced"][0].rgb, traced_covered, references.refracted),
-            "ordered_vs_refracted": (ordered.rgb, glass_covered, references.refracted),
-        }
-        for method in METHODS:
-            rgb, covered, reference = comparisons[method]
-            errors = measure_errors(rgb, covered, reference)
-            runs.append(_run("glass_sphere", method, level, triangles, errors,
-                             timed["ordered" if method == "ordered_vs_refracted" else method]))
-
+    # The analytic sphere is the same at every level (checked by _fit_sphere).
+    references = sphere_references(first_scene)
     plane_reference = _traced_reference(crossing_planes(size=size, resolution=1))
-    for level in plane_levels:
-        scene = crossing_planes(size=size, resolution=level)
-        triangles = len(scene.surfaces[0].prepared.triangles)
-        timed = _time_methods(scene, plane_methods, repeats, bar, f"planes {level}")
-        for method in plane_methods:
-            frame = timed[method][0]
-            errors = measure_errors(frame.rgb, np.asarray(frame.layer_count) > 0, plane_reference)
-            runs.append(_run("crossing_planes", method, level, triangles, errors, timed[method]))
+    tasks = [(_sphere_level, (level, size, references, repeats)) for level in levels]
+    tasks += [(_plane_level, (level, size, plane_reference, repeats)) for level in plane_levels]
+    runs = []
+    if serial:
+        for function, arguments in tasks:
+            runs += function(*arguments, bar)
+    else:  # one task per level on Dask workers; rows in the serial order
+        sphere_steps, plane_steps = 1 + len(sphere_methods) * (1 + repeats), len(plane_methods) * (1 + repeats)
+        with task_runner(workers, scheduler) as run:
+            def done(i):
+                bar.skip(sphere_steps if i < len(levels) else plane_steps, f"task {i + 1}/{len(tasks)}")
+
+            for task_runs in run(_task, tasks, on_done=done):
+                runs += task_runs
 
     sphere_scene = first_scene
     metadata = {
