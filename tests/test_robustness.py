@@ -167,5 +167,5 @@ def test_surface_fields_are_finite_or_refused(data, model):
 
 @pytest.mark.parametrize("camera", [dict(position=(0, 0, 0)), dict(position=(0, 0, 3), view_up=(0, 0, 2))])
 def test_degenerate_cameras_are_refused_with_a_value_error(camera):
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"position must differ from focal_point|view_up"):
         Camera(**camera)
