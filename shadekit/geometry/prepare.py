@@ -12,6 +12,7 @@ import numpy as np
 import pyvista as pv
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
+from shadekit import fields
 from shadekit.geometry.normals import CHUNK, _cross, _dot, face_geometry, normalize, vertex_normals
 
 #: Coordinates beyond this magnitude are refused: squared areas grow with the fourth power of
@@ -149,7 +150,7 @@ class PreparedMesh:
         mesh.point_data["Normals"] = self.vertex_normals
         mesh.point_data.active_normals_name = "Normals"
         mesh.cell_data["face_normals"] = self.face_normals
-        mesh.cell_data["source_cell"] = self.source_cell
+        mesh.cell_data[fields.SOURCE_CELL] = self.source_cell
         return mesh
 
 
@@ -179,12 +180,12 @@ def _triangles_of(mesh: pv.DataSet):
         points = _finite_points(surface)
         return points, triangles, np.arange(len(triangles), dtype=np.int64), given, 0, surface
     work = pv.PolyData(_finite_points(surface), faces=surface.faces, strips=surface.strips)
-    work.cell_data["source_cell"] = np.arange(work.n_cells)
+    work.cell_data[fields.SOURCE_CELL] = np.arange(work.n_cells)
     polygons_split = int(np.sum(sizes > 3)) + int(surface.n_strips)
     if not work.is_all_triangles:
         work = work.triangulate()
     triangles = work.regular_faces.astype(np.int64) if work.n_cells else np.zeros((0, 3), np.int64)
-    source = np.asarray(work.cell_data["source_cell"], dtype=np.int64)
+    source = np.asarray(work.cell_data[fields.SOURCE_CELL], dtype=np.int64)
     return np.asarray(work.points, dtype=float), triangles, source, given, polygons_split, surface
 
 
@@ -313,8 +314,6 @@ def split_creases(triangles: np.ndarray, face_normals: np.ndarray, feature_angle
     corner_vertex = triangles.ravel()
     label = np.arange(3 * m)
     # Each face's three directed edges (a, b) and the corners they start and end at.
-    starts = triangles.ravel()
-    ends = np.roll(triangles, -1, axis=1).ravel()
     start_corner = np.arange(3 * m)
     end_corner = (np.arange(3 * m) // 3) * 3 + (np.arange(3 * m) % 3 + 1) % 3
     key = edge_keys(triangles, n_points)

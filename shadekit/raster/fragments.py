@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 
 from shadekit._threads import run_chunks
+from shadekit._validate import freeze
 from shadekit.raster import kernels
 
 __all__ = ["Fragments", "LayeredFragments", "ScreenTriangles", "resolve", "resolve_barycentric"]
@@ -49,13 +50,6 @@ def resolve(screen: "ScreenTriangles", primitive, pixel, size, perspective_corre
 def resolve_barycentric(screen: "ScreenTriangles", primitive, size, *, perspective_correct: bool) -> np.ndarray:
     """Barycentrics (in the source faces) of a z-buffer's pixels: (H * W, 3), 0 where ``primitive < 0``."""
     return resolve(screen, np.ravel(primitive), NONE, size, perspective_correct, False)[0]
-
-
-def _freeze(record) -> None:
-    for f in fields(record):
-        value = getattr(record, f.name)
-        if isinstance(value, np.ndarray):
-            value.flags.writeable = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -108,7 +102,7 @@ class ScreenTriangles:
     subpixel: int
 
     def __post_init__(self):
-        _freeze(self)
+        freeze(self)
 
     @cached_property
     def source_face(self) -> np.ndarray:
@@ -175,7 +169,7 @@ class Fragments:
     screen: ScreenTriangles
 
     def __post_init__(self):
-        _freeze(self)
+        freeze(self)
 
     @cached_property
     def barycentric(self) -> np.ndarray:
@@ -256,7 +250,7 @@ class LayeredFragments:
     screen: ScreenTriangles
 
     def __post_init__(self):
-        _freeze(self)
+        freeze(self)
 
     @property
     def n_layers(self) -> int:
