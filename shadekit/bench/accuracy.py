@@ -739,9 +739,10 @@ def run_accuracy_sweep(out_dir, *, levels=DEFAULT_LEVELS, size: tuple[int, int] 
     stream : file-like or None, keyword-only
         Where the progress bar goes; ``sys.stderr`` when None.
     workers : int or None, keyword-only
-        Run the levels on a new local Dask cluster of this many single-threaded worker
-        processes (:func:`shadekit.distributed.task_runner`); the rows are the serial
-        run's (timings aside).
+        Run on a new local Dask cluster of this many single-threaded worker processes
+        (:func:`shadekit.distributed.task_runner`), one task per level and model, the
+        finest levels first; the rows are the serial run's (timings aside; a task times
+        its one model, so the models of a level no longer alternate).
     scheduler : str or None, keyword-only
         Run the levels on the existing Dask cluster at this address instead.
 
@@ -789,12 +790,16 @@ def run_accuracy_sweep(out_dir, *, levels=DEFAULT_LEVELS, size: tuple[int, int] 
     if workers is None and scheduler is None:
         for n_lat in levels:
             runs += _accuracy_level(n_lat, size, ellipsoid, models, repeats, reference, bar)
-    else:  # one task per level on Dask workers; rows in level order, as above
+    else:  # one task per level and model on Dask workers, the finest levels first; rows in the serial order
+        pairs = sorted(((n_lat, model) for n_lat in levels for model in models), key=lambda pair: -pair[0])
         with task_runner(workers, scheduler) as run:
-            tasks = [(n_lat, size, ellipsoid, models, repeats, reference) for n_lat in levels]
-            for level_runs in run(_accuracy_level, tasks,
-                                  on_done=lambda i: bar.skip(len(models) * (1 + repeats), f"n_lat={levels[i]}")):
-                runs += level_runs
+            tasks = [(n_lat, size, ellipsoid, (model,), repeats, reference) for n_lat, model in pairs]
+            results = run(_accuracy_level, tasks,
+                          on_done=lambda i: bar.skip(1 + repeats, f"n_lat={pairs[i][0]} {pairs[i][1]}"))
+        by_pair = {pair: result for pair, result in zip(pairs, results)}
+        for n_lat in levels:
+            for model in models:
+                runs += by_pair[n_lat, model]
 
     metadata = {
         "experiment": "shading accuracy against time on an analytic ellipsoid (shadekit.bench.accuracy)",
