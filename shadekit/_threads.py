@@ -18,6 +18,7 @@ from concurrent.futures import ThreadPoolExecutor
 __all__ = ["n_threads", "run_chunks"]
 
 _pool: ThreadPoolExecutor | None = None
+_pool_pid = 0  # a forked child inherits the pool object but not its threads: it makes its own
 
 
 def n_threads() -> int:
@@ -62,13 +63,14 @@ def run_chunks(kernel, n: int, *args, grain: int = 1, chunks_per_thread: int = 4
     >>> values.tolist()[:4]
     [0.0, 2.0, 4.0, 6.0]
     """
-    global _pool
+    global _pool, _pool_pid
     threads = n_threads()
     if threads == 1 or n < max(grain, 2):
         kernel(0, n, *args)
         return
-    if _pool is None or _pool._max_workers != threads:
+    if _pool is None or _pool._max_workers != threads or _pool_pid != os.getpid():
         _pool = ThreadPoolExecutor(max_workers=threads, thread_name_prefix="shadekit")
+        _pool_pid = os.getpid()
     n_chunks = min(n, threads * chunks_per_thread)
     bounds = [n * k // n_chunks for k in range(n_chunks + 1)]
     futures = [_pool.submit(kernel, bounds[k], bounds[k + 1], *args) for k in range(n_chunks)]

@@ -150,3 +150,20 @@ def test_boundary_edges_of_a_seam_split_by_index_are_found_closed_by_position():
     doubled = np.vstack([points, points])
     assert boundary_edge_count(doubled, split) == 0
     assert _boundary_by_brute_force(doubled, split) == 0
+
+
+@pytest.mark.filterwarnings("ignore:This process .* is multi-threaded:DeprecationWarning")  # Python >= 3.12
+def test_a_forked_child_renders_with_its_own_threads():
+    """The thread pool is per process: a child forked after a render must not wait on its parent's threads."""
+    import multiprocessing
+
+    scene = default_scene((160, 120))
+    expected = render(scene, "phong").rgb  # the parent's pool exists now
+    context = multiprocessing.get_context("fork")
+    with context.Pool(1) as pool:
+        result = pool.apply_async(_render_default_phong)
+        np.testing.assert_array_equal(result.get(timeout=120), expected)
+
+
+def _render_default_phong():
+    return render(default_scene((160, 120)), "phong").rgb
