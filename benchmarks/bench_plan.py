@@ -27,7 +27,7 @@ from shadekit.lighting import illuminate
 from shadekit.plan import plan
 from shadekit.scene import Camera, Material, PointLight, Scene, Surface
 from shadekit.scenes import default_scene
-from shadekit.shading.fragment import render
+from shadekit.pipeline import render
 from shadekit.transparency.composite import render_transparent
 
 

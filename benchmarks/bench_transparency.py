@@ -27,7 +27,7 @@ import time
 import numpy as np
 
 from shadekit.scene import Scene
-from shadekit.shading.fragment import render
+from shadekit.pipeline import render
 from shadekit.transparency import render_transparent
 from shadekit.transparency.refraction import trace_refraction
 from shadekit.transparency.scenes import glass_sphere, glass_vase, layered_planes

@@ -217,7 +217,7 @@ MUTANTS: tuple[Mutant, ...] = (
     M("I1", "interpolation", "shadekit/raster/scanline.py",
       "span[c] = span[c] + step[c]  # I' = I + C", "span[c] = span[c] + 0.5 * step[c]  # I' = I + C",
       "scanline increment I' = I + C halved", ("tests/test_raster_scanline.py", "tests/test_fragment.py")),
-    M("I2", "interpolation", "shadekit/shading/fragment.py",
+    M("I2", "interpolation", "shadekit/pipeline.py",
       "screen_linear=interpolates and not perspective_correct,", "screen_linear=False,",
       "perspective_correct=False ignores the screen-linear weights", ("tests/test_rules.py", "tests/test_fragment.py")),
 )

@@ -19,7 +19,8 @@ from shadekit.scene import Camera, DirectionalLight, Material, PointLight, Scene
 from shadekit.scenes import default_scene, mesh_scene  # noqa: E402
 from shadekit.shading import shade  # noqa: E402
 from shadekit.raster import Fragments, rasterize  # noqa: E402
-from shadekit.shading.fragment import Frame, render, shade_fragments  # noqa: E402
+from shadekit.shading.fragment import Frame, shade_fragments  # noqa: E402
+from shadekit.pipeline import render  # noqa: E402
 from shadekit.vtkref import VTKFidelityWarning, vtk_render  # noqa: E402
 from shadekit.compare import compare  # noqa: E402
 from shadekit.shadows import pixel_shadows, shadow_volumes, vertex_shadow_mask  # noqa: E402

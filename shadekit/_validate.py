@@ -68,6 +68,25 @@ def as_points(value, name: str) -> np.ndarray:
     return np.ascontiguousarray(array)
 
 
+def read_only_view(array, dtype=None) -> np.ndarray:
+    """A read-only C-contiguous view of ``array`` (a copy only where the dtype or layout needs one).
+
+    The array itself stays writable. What the numba kernels are handed: numba compiles
+    read-only and writable arrays separately, so passing every input this way keeps one
+    compiled specialisation per kernel.
+
+    Examples
+    --------
+    >>> values = np.arange(3.0)
+    >>> view = read_only_view(values)
+    >>> view.flags.writeable, values.flags.writeable
+    (False, True)
+    """
+    view = np.ascontiguousarray(array, dtype=dtype).view()
+    view.flags.writeable = False
+    return view
+
+
 def freeze(record) -> None:
     """Make every numpy array field of the dataclass instance ``record`` read-only (in place)."""
     for f in fields(record):

@@ -4,7 +4,7 @@ shadekit's flat and Gouraud panels are its per-face and per-vertex fields drawn 
 VTK's lighting off: flat cell colours as they are, Gouraud vertex colours
 interpolated by the rasteriser (true Gouraud, which VTK's "Gouraud" setting is not:
 it lights per fragment). shadekit's Phong panel is its own rasterizer and
-per-fragment lighting (:func:`shadekit.shading.fragment.render`). Under each pair,
+per-fragment lighting (:func:`shadekit.pipeline.render`). Under each pair,
 the signed difference shadekit minus VTK.
 """
 
@@ -20,7 +20,7 @@ from shadekit.plan import plan as make_plan
 from shadekit.plots.images import add_signed_colorbar, image_panels, signed_difference
 from shadekit.scene import DirectionalLight, Material, PointLight, Scene, Surface
 from shadekit.shading import shade
-from shadekit.shading.fragment import render
+from shadekit.pipeline import render
 from shadekit.vtkref import render_fields, vtk_coverage, vtk_render
 
 __all__ = ["Comparison", "compare", "coincident_flat_scene", "difference_stats", "flat_agreement", "interior_mask",

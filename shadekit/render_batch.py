@@ -18,7 +18,8 @@ from shadekit.bench.records import Progress
 from shadekit.distributed import task_runner
 from shadekit.scene import PointLight
 from shadekit.scenes import mesh_scene
-from shadekit.shading.fragment import MODELS, render
+from shadekit.shading.fragment import MODELS
+from shadekit.pipeline import render
 
 __all__ = ["orbit_frame", "render_orbit", "render_picture"]
 

@@ -25,7 +25,7 @@ from shadekit.bench.accuracy import (
 from shadekit.compare import interior_mask
 from shadekit.geometry.camera import world_to_screen
 from shadekit.scene import Camera, Material, PointLight, Scene, Surface
-from shadekit.shading.fragment import render
+from shadekit.pipeline import render
 
 LEVELS = (6, 12, 24, 48, 96)
 SIZE = (160, 120)

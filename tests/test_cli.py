@@ -51,7 +51,7 @@ def test_compare_figure_image_regression(verify_image_cache):
 def test_vtk_gouraud_keeps_the_plane_highlight_true_gouraud_loses_it():
     """The figure's point, measured on the plane alone: the highlight is in VTK's Gouraud, not in ours."""
     from shadekit.compare import interior_mask
-    from shadekit.shading.fragment import render
+    from shadekit.pipeline import render
 
     scene = default_scene((200, 150))
     result = compare(scene)

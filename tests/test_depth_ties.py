@@ -20,7 +20,7 @@ import pyvista as pv
 from shadekit.raster import rasterize, rasterize_layers
 from shadekit.scene import Camera, DirectionalLight, Material, Scene, Surface
 from shadekit.scenes import default_scene
-from shadekit.shading.fragment import render
+from shadekit.pipeline import render
 from shadekit.transparency.scenes import crossing_planes, layered_planes
 
 COLOURS = ((0.9, 0.2, 0.1), (0.1, 0.8, 0.2), (0.2, 0.3, 0.9))

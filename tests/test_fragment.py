@@ -11,7 +11,8 @@ from shadekit import fields, shade
 from shadekit.lighting import illuminate
 from shadekit.scene import Camera, DirectionalLight, Material, PointLight, Scene, Surface
 from shadekit.scenes import default_scene
-from shadekit.shading.fragment import Frame, render
+from shadekit.shading.fragment import Frame
+from shadekit.pipeline import render
 
 
 def _assert_weights_are_the_ray_hits(scene, fragments):

@@ -29,7 +29,7 @@ import pyvista as pv
 from _raycast import fragment_weights
 from shadekit.lighting import illuminate
 from shadekit.scene import Camera, DirectionalLight, Material, PointLight, Scene, Surface
-from shadekit.shading.fragment import render
+from shadekit.pipeline import render
 
 ATOL = 1e-12
 TERMS = ("ambient", "diffuse", "specular")

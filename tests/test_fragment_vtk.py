@@ -8,7 +8,7 @@ import pyvista as pv
 
 from shadekit.scene import Camera, Material, PointLight, Scene, Surface
 from shadekit.scenes import default_scene, mesh_scene
-from shadekit.shading.fragment import render
+from shadekit.pipeline import render
 from shadekit.vtkref import vtk_render
 
 from conftest import DETAILED_MESHES, interior, mesh_path

@@ -9,7 +9,7 @@ from shadekit.cli import main
 from shadekit.compare import compare
 from shadekit.raster.rasterize import rasterize, rasterize_layers
 from shadekit.scenes import default_scene
-from shadekit.shading.fragment import render
+from shadekit.pipeline import render
 from shadekit.vtkref import vtk_render
 
 

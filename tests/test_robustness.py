@@ -17,7 +17,8 @@ from shadekit.geometry.prepare import prepare_mesh
 from shadekit.scene import Camera, DirectionalLight, Material, PointLight, Scene, Surface
 from shadekit.scenes import mesh_scene
 from shadekit.shading import shade
-from shadekit.shading.fragment import MODELS, render
+from shadekit.shading.fragment import MODELS
+from shadekit.pipeline import render
 
 SETTINGS = settings(derandomize=True, deadline=None, database=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])

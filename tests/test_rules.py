@@ -20,7 +20,7 @@ from _raycast import camera_frame, intersect, nearest_hits, pixel_rays, screen_p
 from shadekit import plan
 from shadekit.lighting import illuminate
 from shadekit.scene import Camera, DirectionalLight, Material, PointLight, Scene, Surface
-from shadekit.shading.fragment import render
+from shadekit.pipeline import render
 
 
 # --------------------------------------------------------------------------- attenuation: c1

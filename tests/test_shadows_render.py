@@ -8,7 +8,7 @@ import pyvista as pv
 
 from shadekit import fields
 from shadekit.scene import Camera, DirectionalLight, Material, Scene, Surface
-from shadekit.shading.fragment import render
+from shadekit.pipeline import render
 from shadekit.shadows import caster_over_plane
 
 SIZE = (96, 72)

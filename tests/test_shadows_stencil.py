@@ -8,7 +8,8 @@ import pyvista as pv
 
 from shadekit.raster import rasterize
 from shadekit.scene import Camera, DirectionalLight, Scene
-from shadekit.shading.fragment import fragment_positions, render
+from shadekit.shading.fragment import fragment_positions
+from shadekit.pipeline import render
 from shadekit.shadows import caster_over_plane, pixel_shadows
 from shadekit.shadows.stencil import stencil_shadows
 

@@ -12,7 +12,7 @@ from shadekit.plan import plan
 from shadekit.raster import kernels, rasterize, rasterize_layers
 from shadekit.scene import Camera, DirectionalLight, Material, Scene, Surface
 from shadekit.scenes import default_scene
-from shadekit.shading.fragment import render
+from shadekit.pipeline import render
 from shadekit.transparency import (composite_layers, fragment_transmission, kay_transmission, material_transmission,
                                    render_transparent)
 from shadekit.transparency.scenes import crossing_planes, layered_planes

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from shadekit.plan import plan
 from shadekit.scene import Camera, DirectionalLight, Material, Scene, Surface
-from shadekit.shading.fragment import render
+from shadekit.pipeline import render
 from shadekit.transparency.refraction import primary_rays, reflect, refract, trace_rays, trace_refraction
 from shadekit.transparency.scenes import glass_sphere, glass_vase, layered_planes
 

@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 
-from shadekit.shading.fragment import render
+from shadekit.pipeline import render
 from shadekit.transparency import render_transparent
 from shadekit.transparency.scenes import crossing_planes, glass_vase, layered_planes
 from shadekit.transparency.vtk_translucent import default_peels, vtk_translucent

@@ -41,7 +41,8 @@ def test_flat_differs_from_vtk_with_a_point_light_and_highlight():
     (triangle inequality, pixel by pixel). Measured: max 56, mean 5.18 either way.
     """
     from shadekit.lighting import illuminate
-    from shadekit.shading.fragment import fragment_positions, render
+    from shadekit.shading.fragment import fragment_positions
+    from shadekit.pipeline import render
 
     scene = default_scene((240, 180))
     stats = flat_agreement(scene)

@@ -25,7 +25,7 @@ import numpy as np  # noqa: E402
 import pyvista  # noqa: E402
 
 from shadekit.scenes import default_scene  # noqa: E402
-from shadekit.shading.fragment import render  # noqa: E402
+from shadekit.pipeline import render  # noqa: E402
 from shadekit.vtkref import vtk_render  # noqa: E402
 
 pyvista.OFF_SCREEN = True

@@ -30,7 +30,7 @@ import numpy as np  # noqa: E402
 import pyvista  # noqa: E402
 
 from shadekit.bench.accuracy import accuracy_scene, reference_render, run_accuracy_sweep  # noqa: E402
-from shadekit.shading.fragment import render  # noqa: E402
+from shadekit.pipeline import render  # noqa: E402
 
 pyvista.OFF_SCREEN = True
 out_dir = Path(os.environ.get("SHADEKIT_GALLERY_OUT", "gallery_output"))

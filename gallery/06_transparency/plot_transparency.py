@@ -33,7 +33,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pyvista  # noqa: E402
 
-from shadekit.shading.fragment import render  # noqa: E402
+from shadekit.pipeline import render  # noqa: E402
 from shadekit.transparency import render_transparent  # noqa: E402
 from shadekit.transparency.refraction import trace_refraction  # noqa: E402
 from shadekit.transparency.scenes import crossing_planes, glass_sphere, glass_vase, layered_planes  # noqa: E402

@@ -12,7 +12,7 @@ The experiment, per tessellation level and shading model:
    its parameters, vertices exactly on the surface, each with its exact analytic unit
    normal as the mesh's point normals (so Gouraud and Phong start from exact normals
    at the vertices; flat shading uses the face normals shadekit computes);
-2. :func:`shadekit.shading.fragment.render` draws it (``"flat"``, ``"gouraud"``,
+2. :func:`shadekit.pipeline.render` draws it (``"flat"``, ``"gouraud"``,
    ``"phong"``), timed: the median of a few repeats, the first call excluded (it
    carries numba's compile or cache load; it is recorded separately);
 3. :func:`reference_render` computes the exact picture: each pixel's ray, from the
@@ -49,7 +49,8 @@ from shadekit.geometry.camera import pixel_ray_ends
 from shadekit.lighting import illuminate, view_vectors
 from shadekit.limits import check_scene
 from shadekit.scene import Camera, Material, PointLight, Scene, Surface
-from shadekit.shading.fragment import MODELS, render
+from shadekit.shading.fragment import MODELS
+from shadekit.pipeline import render
 
 __all__ = [
     "DEFAULT_LEVELS", "DEFAULT_SIZE", "AccuracyRun", "AccuracySweep", "Ellipsoid", "ReferenceImage",
@@ -306,7 +307,7 @@ class ReferenceImage:
         World hit points, NaN where uncovered.
     normals : (H, W, 3) float64
         Analytic unit normals at the hit points, turned toward the eye (two-sided, as
-        :func:`~shadekit.shading.fragment.render` lights back faces); NaN where uncovered.
+        :func:`~shadekit.pipeline.render` lights back faces); NaN where uncovered.
     """
 
     rgb: np.ndarray

@@ -8,8 +8,8 @@ from functools import cached_property
 import numpy as np
 
 from shadekit._threads import run_chunks
-from shadekit._validate import freeze
-from shadekit.raster import kernels
+from shadekit._validate import freeze, read_only_view
+import shadekit.raster.kernels as kernels
 
 __all__ = ["Fragments", "LayeredFragments", "ScreenTriangles", "resolve", "resolve_barycentric"]
 
@@ -21,12 +21,6 @@ def _read_only(array: np.ndarray) -> np.ndarray:
 
 #: An empty read-only index array: "none" for the resolve kernel's ``pixel`` argument.
 NONE = _read_only(np.zeros(0, np.int64))
-
-
-def _read_only_view(array: np.ndarray) -> np.ndarray:
-    view = np.ascontiguousarray(array).view()
-    view.flags.writeable = False
-    return view
 
 
 def resolve(screen: "ScreenTriangles", primitive, pixel, size, perspective_correct: bool, screen_linear: bool,
@@ -42,7 +36,7 @@ def resolve(screen: "ScreenTriangles", primitive, pixel, size, perspective_corre
     rows = (n + width - 1) // width  # rows of ``width`` fragments: whole image rows in a z-buffer
     run_chunks(kernels.resolve, rows, screen.window_x, screen.window_y, screen.inv_w, screen.triangles,
                screen.clip_slot_array, screen.clip_barycentric, screen.source_face_array, screen.face_offsets,
-               _read_only_view(np.asarray(primitive, dtype=np.int64)), _read_only_view(pixel), width, height,
+               read_only_view(np.asarray(primitive, dtype=np.int64)), read_only_view(pixel), width, height,
                perspective_correct, *outputs, grain=16)
     return outputs
 

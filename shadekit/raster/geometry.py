@@ -14,6 +14,8 @@ from functools import cached_property
 
 import numpy as np
 
+from shadekit._validate import read_only_view
+
 __all__ = ["SceneGeometry", "scene_geometry"]
 
 #: How many multi-surface geometries are kept (least recently used dropped first).
@@ -47,8 +49,8 @@ class SceneGeometry:
     def face_centroids(self) -> np.ndarray:
         prepared = [ref().prepared for ref in self.surface_refs]
         if len(prepared) == 1:
-            return _contiguous(prepared[0].face_centroids, np.float64)
-        return _contiguous(np.concatenate([p.face_centroids for p in prepared]), np.float64)
+            return read_only_view(prepared[0].face_centroids, np.float64)
+        return read_only_view(np.concatenate([p.face_centroids for p in prepared]), np.float64)
 
     @property
     def n_faces(self) -> int:
@@ -59,28 +61,20 @@ class SceneGeometry:
         return len(self.points)
 
 
-def _contiguous(array, dtype) -> np.ndarray:
-    """A read-only C-contiguous view (the prepared arrays themselves stay as they are): the
-    kernels always see read-only geometry, so numba compiles each of them once."""
-    view = np.ascontiguousarray(array, dtype=dtype).view()
-    view.flags.writeable = False
-    return view
-
-
 def _build(surfaces) -> SceneGeometry:
     prepared = [surface.prepared for surface in surfaces]
     point_offsets = np.cumsum([0] + [len(p.points) for p in prepared]).astype(np.int64)
     face_offsets = np.cumsum([0] + [len(p.triangles) for p in prepared]).astype(np.int64)
     if len(prepared) == 1:
         only = prepared[0]
-        return SceneGeometry(_contiguous(only.points, np.float64), _contiguous(only.vertex_normals, np.float64),
-                             _contiguous(only.triangles, np.int64), _contiguous(only.face_normals, np.float64),
+        return SceneGeometry(read_only_view(only.points, np.float64), read_only_view(only.vertex_normals, np.float64),
+                             read_only_view(only.triangles, np.int64), read_only_view(only.face_normals, np.float64),
                              face_offsets, point_offsets, tuple(weakref.ref(s) for s in surfaces))
     triangles = np.concatenate([p.triangles.astype(np.int64) + offset for p, offset in zip(prepared, point_offsets)])
-    return SceneGeometry(_contiguous(np.concatenate([p.points for p in prepared]), np.float64),
-                         _contiguous(np.concatenate([p.vertex_normals for p in prepared]), np.float64),
-                         _contiguous(triangles, np.int64),
-                         _contiguous(np.concatenate([p.face_normals for p in prepared]), np.float64),
+    return SceneGeometry(read_only_view(np.concatenate([p.points for p in prepared]), np.float64),
+                         read_only_view(np.concatenate([p.vertex_normals for p in prepared]), np.float64),
+                         read_only_view(triangles, np.int64),
+                         read_only_view(np.concatenate([p.face_normals for p in prepared]), np.float64),
                          face_offsets, point_offsets, tuple(weakref.ref(s) for s in surfaces))
 
 

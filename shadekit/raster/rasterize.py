@@ -32,7 +32,7 @@ import numpy as np
 
 from shadekit._threads import run_chunks
 from shadekit.limits import check_scene
-from shadekit.raster import kernels
+import shadekit.raster.kernels as kernels
 from shadekit.raster.fragments import NONE as _NONE, Fragments, LayeredFragments, ScreenTriangles
 from shadekit.raster.fragments import resolve as _resolve, resolve_barycentric
 from shadekit.raster.geometry import scene_geometry

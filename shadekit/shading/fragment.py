@@ -32,16 +32,15 @@ import pyvista as pv
 
 from shadekit import fields
 from shadekit._threads import run_chunks
-from shadekit._validate import as_choice
+from shadekit._validate import as_choice, read_only_view
 from shadekit.plan import plan as make_plan
 from shadekit.raster import Fragments, LayeredFragments
 from shadekit.raster.geometry import scene_geometry
-from shadekit.raster.rasterize import rasterize_with_weights
 from shadekit.raster.scanline import scanline_interpolate
 from shadekit.scene import Scene
 from shadekit.shading import kernels
 
-__all__ = ["Frame", "fragment_positions", "render", "shade_fragments", "shade_fragment_list", "MODELS"]
+__all__ = ["Frame", "fragment_positions", "scanline_gouraud", "shade_arrays", "shade_fragments", "shade_fragment_list", "MODELS"]
 
 #: Cell-data names of a transparent frame's extra fields (kt of the visible fragment,
 #: the background's share, fragments per pixel). To move to :mod:`shadekit.fields`.
@@ -131,6 +130,7 @@ class Frame:
 
         Examples
         --------
+        >>> from shadekit import render
         >>> from shadekit.scenes import default_scene
         >>> render(default_scene((40, 30)), "flat").to_uint8().dtype
         dtype('uint8')
@@ -151,6 +151,7 @@ class Frame:
 
         Examples
         --------
+        >>> from shadekit import render
         >>> from shadekit.scenes import default_scene
         >>> image = render(default_scene((40, 30)), "phong").to_image()
         >>> image.dimensions, image.cell_data["phong_rgb"].shape
@@ -199,24 +200,17 @@ def _surface_groups(surface_id: np.ndarray, n_surfaces: int):
             yield index, order[bounds[index]:bounds[index + 1]]
 
 
-def _frozen(array, dtype) -> np.ndarray:
-    """A read-only C-contiguous view: the kernels then see one array type, so compile once."""
-    view = np.ascontiguousarray(array, dtype=dtype).view()
-    view.flags.writeable = False
-    return view
-
-
 def _viewer(camera) -> tuple[np.ndarray, bool]:
     """As view_vectors (and shade()): V = normalize(eye - P), or constant for a parallel camera."""
     if camera.parallel:
-        return _frozen(-np.asarray(camera.direction, float), np.float64), False
-    return _frozen(camera.position, np.float64), True
+        return read_only_view(-np.asarray(camera.direction, float), np.float64), False
+    return read_only_view(camera.position, np.float64), True
 
 
-_NO_WEIGHTS = _frozen(np.zeros((0, 0)), np.float64)
+_NO_WEIGHTS = read_only_view(np.zeros((0, 0)), np.float64)
 #: Fragments or samples below which a kernel runs in one call rather than in parallel chunks.
 GRAIN = 20_000
-_NO_BARYCENTRIC = _frozen(np.zeros((0, 3)), np.float64)
+_NO_BARYCENTRIC = read_only_view(np.zeros((0, 3)), np.float64)
 
 
 def shade_arrays(scene: Scene, model: str, surface_id, face_id, front_facing, barycentric, weights=None,
@@ -264,10 +258,10 @@ def shade_arrays(scene: Scene, model: str, surface_id, face_id, front_facing, ba
     plan = make_plan(scene) if plan is None else plan
     geometry = scene_geometry(scene.surfaces)
     code = kernels.MODEL_CODES[model]
-    surface_id, face_id = _frozen(surface_id, np.int64), _frozen(face_id, np.int64)
-    front_facing = _frozen(front_facing, np.bool_)
-    position_weights = _frozen(barycentric, np.float64)
-    weights = position_weights if weights is None else _frozen(weights, np.float64)
+    surface_id, face_id = read_only_view(surface_id, np.int64), read_only_view(face_id, np.int64)
+    front_facing = read_only_view(front_facing, np.bool_)
+    position_weights = read_only_view(barycentric, np.float64)
+    weights = position_weights if weights is None else read_only_view(weights, np.float64)
     n = len(surface_id)
     expected = {(n, 3), (0, 3)} if code == kernels.FLAT else {(n, 3)}
     if face_id.shape != (n,) or front_facing.shape != (n,) or position_weights.shape not in expected \
@@ -281,24 +275,24 @@ def shade_arrays(scene: Scene, model: str, surface_id, face_id, front_facing, ba
     if visibility is None:
         visibility = _NO_WEIGHTS
     else:
-        visibility = _frozen(visibility, np.float64)
+        visibility = read_only_view(visibility, np.float64)
         if visibility.shape != (n_lights, n):
             raise ValueError(f"visibility must have shape (n_lights, n) = ({n_lights}, {n}), got {visibility.shape}")
-    lights = tuple(_frozen(a, a.dtype) for a in kernels.pack_lights(scene.lights))
-    materials = tuple(_frozen(a, a.dtype) for a in kernels.pack_materials(
+    lights = tuple(read_only_view(a, a.dtype) for a in kernels.pack_lights(scene.lights))
+    materials = tuple(read_only_view(a, a.dtype) for a in kernels.pack_materials(
         [surface.material for surface in scene.surfaces], scene.ambient, [p.terms for p in plan.surfaces]))
     view, from_eye = _viewer(scene.camera)
-    triangles = _frozen(geometry.triangles, np.int64)
-    points, vertex_normals = _frozen(geometry.points, np.float64), _frozen(geometry.vertex_normals, np.float64)
-    face_offsets = _frozen(geometry.face_offsets, np.int64)
+    triangles = read_only_view(geometry.triangles, np.int64)
+    points, vertex_normals = read_only_view(geometry.points, np.float64), read_only_view(geometry.vertex_normals, np.float64)
+    face_offsets = read_only_view(geometry.face_offsets, np.int64)
     if code == kernels.PHONG:
         front_weights = back_weights = _NO_WEIGHTS
     else:
         if code == kernels.FLAT:
-            samples = (_frozen(geometry.face_centroids, np.float64), _frozen(geometry.face_normals, np.float64),
+            samples = (read_only_view(geometry.face_centroids, np.float64), read_only_view(geometry.face_normals, np.float64),
                        face_offsets)
         else:
-            samples = (points, vertex_normals, _frozen(geometry.point_offsets, np.int64))
+            samples = (points, vertex_normals, read_only_view(geometry.point_offsets, np.int64))
         n_samples = len(samples[0])
         need_front = np.zeros(n_samples, np.uint8)
         need_back = np.zeros(n_samples if code == kernels.GOURAUD else 0, np.uint8)
@@ -308,92 +302,15 @@ def shade_arrays(scene: Scene, model: str, surface_id, face_id, front_facing, ba
         _, _, _, shininess, blinn, flags = materials
         front_weights = np.empty((len(need_front), 2 * n_lights))
         back_weights = np.empty((len(need_back), 2 * n_lights))
-        run_chunks(kernels.light_samples, n_samples, _frozen(need_front, np.uint8), _frozen(need_back, np.uint8),
+        run_chunks(kernels.light_samples, n_samples, read_only_view(need_front, np.uint8), read_only_view(need_back, np.uint8),
                    *samples, code == kernels.FLAT, view, from_eye, kind, vector, coefficients, clamp, shininess, blinn,
                    flags, front_weights, back_weights, grain=GRAIN)
-        front_weights, back_weights = _frozen(front_weights, np.float64), _frozen(back_weights, np.float64)
+        front_weights, back_weights = read_only_view(front_weights, np.float64), read_only_view(back_weights, np.float64)
     outputs = tuple(np.empty((n, 3)) for _ in range(4))  # rgb, ambient, diffuse, specular
     run_chunks(kernels.shade_samples, n, code, surface_id, face_id, front_facing, position_weights, weights,
                visibility, face_offsets, triangles, points, vertex_normals, front_weights, back_weights, view,
-               from_eye, *lights, *materials, _frozen(scene.background, np.float64), *outputs, grain=GRAIN)
+               from_eye, *lights, *materials, read_only_view(scene.background, np.float64), *outputs, grain=GRAIN)
     return outputs
-
-
-def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = True,
-           scanline: bool = False) -> Frame:
-    """Shade every pixel of ``scene`` with the flat, Gouraud or Phong model.
-
-    Parameters
-    ----------
-    scene : Scene
-    model : {"flat", "gouraud", "phong"}
-        Where the local model is evaluated: per face, per vertex (colours
-        interpolated), or per fragment (normals interpolated); see the module docstring.
-    perspective_correct : bool, keyword-only
-        Interpolate with OpenGL's perspective-correct barycentrics (default), or
-        linearly in screen space as the course's scanline does (Gouraud colours and
-        Phong normals; world positions are always perspective-correct).
-    scanline : bool, keyword-only
-        Gouraud only: interpolate the vertex colours with the course's incremental
-        scanline (:mod:`shadekit.raster.scanline`, screen-linear, ``I' = I + C``)
-        instead of evaluating barycentrics.
-
-    Returns
-    -------
-    Frame
-        ``frame.rgb`` (H, W, 3) float64 linear RGB, row 0 at the top;
-        ``frame.to_uint8()`` is comparable with ``vtk_render(scene, "phong")``.
-        When the plan runs transparency (some material has kt > 0), every fragment
-        of each pixel is shaded and composited back to front with the course's
-        ``I = (1 - kt) I1 + kt I2`` (:func:`shadekit.transparency.render_transparent`,
-        depth order), and the frame carries ``kt``, ``transmittance`` and
-        ``layer_count``; light goes straight through (refraction is the ray-traced
-        :func:`shadekit.transparency.trace_refraction`). An opaque scene runs the
-        single z-buffer pass only. When the plan runs shadows (``Scene(shadows=...)``
-        and something can be shadowed), each light's diffuse and specular terms are
-        dropped where it is shadowed (ambient stays) and the frame carries
-        ``shadow_mask`` and ``shadow_count`` (:func:`shadekit.shadows.shaded.render_shadowed`).
-        Transparent scenes are composited without shadows.
-
-    Examples
-    --------
-    >>> from shadekit.scenes import default_scene
-    >>> frame = render(default_scene((80, 60)), "phong")
-    >>> frame.rgb.shape, frame.to_uint8().dtype
-    ((60, 80, 3), dtype('uint8'))
-    """
-    if not isinstance(scene, Scene):
-        raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
-    if not isinstance(model, str):
-        raise TypeError(f"model must be a str, one of {MODELS}, got {model!r}")
-    as_choice(model, "model", MODELS)
-    if not isinstance(perspective_correct, bool):
-        raise TypeError(f"perspective_correct must be a bool, got {perspective_correct!r}")
-    if not isinstance(scanline, bool):
-        raise TypeError(f"scanline must be a bool, got {scanline!r}")
-    if scanline and model != "gouraud":
-        raise ValueError(f"scanline=True interpolates vertex colours and needs model='gouraud', got model={model!r}")
-    current_plan = make_plan(scene)  # once: it decides the passes and the terms below
-    if current_plan.runs("transparency"):
-        if scanline:
-            raise ValueError("scanline=True cannot composite transparent surfaces (it interpolates one fragment "
-                             "per pixel); use scanline=False for a scene with kt > 0")
-        from shadekit.transparency.composite import render_transparent  # transparency builds on this module
-
-        return render_transparent(scene, model, perspective_correct=perspective_correct)
-    if current_plan.runs("shadows"):
-        if scanline:
-            raise ValueError("scanline=True is not combined with shadows; use scanline=False for Scene(shadows=...)")
-        from shadekit.shadows.shaded import render_shadowed  # shadows build on this module
-
-        return render_shadowed(scene, model, perspective_correct=perspective_correct)
-    interpolates = model != "flat"  # flat reads no barycentrics: they are resolved only if asked for later
-    fragments, screen_linear = rasterize_with_weights(scene, perspective_correct=True,
-                                                      screen_linear=interpolates and not perspective_correct,
-                                                      weights=interpolates)
-    if scanline:
-        return _scanline_gouraud(scene, fragments, plan=current_plan)
-    return shade_fragments(scene, fragments, model, screen_barycentric=screen_linear, plan=current_plan)
 
 
 def fragment_positions(scene: Scene, fragments: Fragments) -> np.ndarray:
@@ -434,8 +351,11 @@ def fragment_positions(scene: Scene, fragments: Fragments) -> np.ndarray:
     return positions
 
 
-def _scanline_gouraud(scene: Scene, fragments: Fragments, *, plan=None) -> Frame:
+def scanline_gouraud(scene: Scene, fragments: Fragments, *, plan=None) -> Frame:
     """Gouraud with the course's incremental scanline: the three terms as 9 channels per vertex.
+
+    ``render(scene, "gouraud", scanline=True)`` runs this on ``rasterize(scene)``'s fragments;
+    returns the :class:`Frame`.
 
     The vertices are lit by the same kernels as every model (only those of faces that
     own a pixel; negated normals only for faces that show their back), then their
@@ -459,9 +379,9 @@ def _scanline_gouraud(scene: Scene, fragments: Fragments, *, plan=None) -> Frame
     face_id = np.where(used, vertex_face - geometry.face_offsets[np.maximum(surface_of_face, 0)], -1)
     n = fragments.face_id.size
     needs = np.zeros(n_points, np.uint8), np.zeros(n_points, np.uint8)
-    run_chunks(kernels.mark_samples, n, kernels.GOURAUD, _frozen(fragments.surface_id.reshape(n), np.int64),
-               _frozen(fragments.face_id.reshape(n), np.int64), _frozen(fragments.front_facing.reshape(n), np.bool_),
-               _frozen(geometry.face_offsets, np.int64), _frozen(geometry.triangles, np.int64), *needs, grain=GRAIN)
+    run_chunks(kernels.mark_samples, n, kernels.GOURAUD, read_only_view(fragments.surface_id.reshape(n), np.int64),
+               read_only_view(fragments.face_id.reshape(n), np.int64), read_only_view(fragments.front_facing.reshape(n), np.bool_),
+               read_only_view(geometry.face_offsets, np.int64), read_only_view(geometry.triangles, np.int64), *needs, grain=GRAIN)
     sides = []
     for front, need in zip((True, False), needs):
         seen = used & (need != 0)  # only the vertices of faces that own a pixel, on the side they show

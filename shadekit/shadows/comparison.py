@@ -4,7 +4,7 @@
 
 - ``"zpass"``: shadekit's shadow volumes, counted by z-pass (with the number of
   volumes containing the eye as the initial count) on the rasterizer's visible points
-  (:func:`shadekit.shading.fragment.render`, world positions from its barycentrics);
+  (:func:`shadekit.pipeline.render`, world positions from its barycentrics);
 - ``"raycast"``: the ground truth, fully ray-traced: visible points by camera rays
   (:func:`~shadekit.shadows.masks.visible_surface`), one shadow ray per pixel and light
   (:func:`~shadekit.shadows.masks.pixel_shadows` with ``method="raycast"``);
@@ -14,7 +14,7 @@
 
 shadekit's two pictures are shaded the course's way, from the per-fragment Phong terms
 of ``render(scene, "phong")``: ``ambient + sum over lights of where(mask_i, 0, diffuse_i +
-specular_i)`` (one render per light for the per-light terms when there are several).
+specular_i)`` (one shade pass per light on the same fragments when there are several).
 
 Misclassified share: over the pixels covered in all three (rasterizer, camera rays, VTK),
 the share where a method's mask differs from the ground truth for some light, counting
@@ -40,7 +40,8 @@ import numpy as np
 import pyvista as pv
 
 from shadekit.scene import Camera, DirectionalLight, PointLight, Scene
-from shadekit.shading.fragment import fragment_positions, render
+from shadekit.raster import rasterize
+from shadekit.shading.fragment import fragment_positions, shade_fragments
 from shadekit.shadows.masks import pixel_shadows, visible_surface
 from shadekit.shadows.rays import scene_bvh
 from shadekit.shadows.scenes import caster_over_plane
@@ -56,19 +57,25 @@ METHOD_LABELS = {"raycast": "ray cast (ground truth)", "zpass": "shadow volumes 
 
 
 def _unshadowed(scene: Scene, lights=None) -> Scene:
-    """The scene without the shadows option (so render() gives the unshadowed terms), optionally other lights."""
+    """The scene without the shadows option (so the shade pass gives the unshadowed terms), optionally other lights."""
     return Scene(scene.surfaces, scene.lights if lights is None else lights, scene.camera, ambient=scene.ambient,
                  size=scene.size, background=scene.background)
 
 
 def _light_terms(scene: Scene):
-    """The full Phong frame and each light's diffuse + specular, (n_lights, H, W, 3)."""
-    frame = render(_unshadowed(scene), "phong")
+    """The full Phong frame and each light's diffuse + specular, (n_lights, H, W, 3).
+
+    Rasterized once: each light alone is the shade pass on the same fragments (the
+    comparison scenes are opaque, so no compositing pass runs).
+    """
+    unshadowed = _unshadowed(scene)
+    fragments = rasterize(unshadowed)
+    frame = shade_fragments(unshadowed, fragments, "phong")
     if len(scene.lights) == 1:
         return frame, (frame.diffuse + frame.specular)[None]
     per_light = []
     for light in scene.lights:
-        alone = render(_unshadowed(scene, [light]), "phong")
+        alone = shade_fragments(_unshadowed(scene, [light]), fragments, "phong")
         per_light.append(alone.diffuse + alone.specular)
     return frame, np.stack(per_light)
 

@@ -247,7 +247,7 @@ def render_transparent(scene: Scene, model: str = "phong", *, order: str = "dept
                        perspective_correct: bool = True) -> Frame:
     """Shade every fragment of every pixel and composite them back to front.
 
-    What :func:`shadekit.shading.fragment.render` does when the plan runs transparency;
+    What :func:`shadekit.pipeline.render` does when the plan runs transparency;
     callable directly for any scene (an opaque scene gives the z-buffer's picture, at
     the cost of the fragment-list pass).
 
@@ -255,12 +255,12 @@ def render_transparent(scene: Scene, model: str = "phong", *, order: str = "dept
     ----------
     scene : Scene
     model : {"flat", "gouraud", "phong"}
-        The local model of each fragment (see :func:`~shadekit.shading.fragment.render`).
+        The local model of each fragment (see :func:`~shadekit.pipeline.render`).
     order : {"depth", "painter"}, keyword-only
         Per-pixel depth order (correct), or the painter's order of triangle centres
         (the course's variant; see the module docstring).
     perspective_correct : bool, keyword-only
-        As in :func:`~shadekit.shading.fragment.render`.
+        As in :func:`~shadekit.pipeline.render`.
 
     Returns
     -------
