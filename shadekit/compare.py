@@ -210,22 +210,37 @@ class Comparison:
         pyvista.Plotter
             Not shown yet.
         """
+        from shadekit.plots.labels import add_label, fit_font_size  # noqa: PLC0415
+
         interior = interior_mask(self.coverage)
         panels = [("VTK flat", self.images["vtk_flat"]), ("VTK 'Gouraud' (per fragment!)", self.images["vtk_gouraud"]),
                   ("VTK Phong", self.images["vtk_phong"])]
-        rows = []
+        rows, blank = [], []
         for model, label in (("flat", "flat"), ("gouraud", "Gouraud (true)"), ("phong", "Phong")):
             stats = self.differences[PAIRS[model]]
             panels.append((f"shadekit {label}", self.images[f"shadekit_{model}"]))
             rows.append((f"shadekit {label} minus VTK\nmax {stats['max']}, mean {stats['mean']:.2f} levels",
                          signed_difference(self.images[f"shadekit_{model}"], self.images[f"vtk_{model}"],
                                            mask=interior, scale=DIFFERENCE_SCALE)))
+            blank.append(stats["max"] is not None and stats["max"] <= 1)
         height, width = self.images["vtk_flat"].shape[:2]
-        strip = max(70, round(0.22 * height))
-        plotter = image_panels(panels + rows, columns=3, footer=VTK_GOURAUD_NOTE, strip=strip, off_screen=off_screen)
-        add_signed_colorbar(plotter, scale=DIFFERENCE_SCALE, position=(0.02, 0.04), size=(0.5, 0.92),
-                            title="shadekit minus VTK (grey levels of 255): red brighter, blue darker",
-                            font_size=max(10, round(18 * min(width, height) / 400)))
+        # Text sizes in pixels, in proportion to the panels (18 px titles on 400 x 300 panels).
+        text = max(8, round(18 * min(width / 400, height / 300)))
+        strip = max(3 * text + 18, round(0.22 * height))
+        plotter = image_panels(panels + rows, columns=3, footer=VTK_GOURAUD_NOTE, strip=strip, off_screen=off_screen,
+                               title_size=text, footer_size=max(8, round(0.8 * text)))
+        for column, empty in enumerate(blank):
+            if empty:  # an all-black map reads as "nothing drawn": say what black means
+                plotter.subplot(2, column)
+                note = "no visible difference:\nevery interior pixel\nwithin 1 grey level (black = 0)"
+                add_label(plotter.renderer, note, (width / 2, 0.42 * height), justify="center", valign="center",
+                          font_size=fit_font_size(plotter.renderer, "every interior pixel within 1 gre", text,
+                                                  width - 8),
+                          color=(1.0, 1.0, 1.0), background=(0.15, 0.15, 0.15), background_opacity=0.8)
+        plotter.subplot(3, 0)
+        add_signed_colorbar(plotter, scale=DIFFERENCE_SCALE, position=(0.02, 0.06), size=(0.5, 0.9),
+                            title="shadekit minus VTK, signed grey levels of 255 (red brighter, blue darker)",
+                            font_size=max(8, round(0.8 * text)))
         return plotter
 
     def as_dict(self) -> dict:

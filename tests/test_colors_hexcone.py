@@ -117,7 +117,7 @@ def test_hexcone_figure_image_regression(verify_image_cache):
     """The figure ``shadekit hexcone`` writes, small, off-screen, anti-aliasing off, against its baseline."""
     from shadekit.colors.plots import plot_hexcones
 
-    plotter = plot_hexcones(window_size=(1200, 600))
+    plotter = plot_hexcones(window_size=(1200, 400))
     plotter.disable_anti_aliasing()
     plotter.render_window.SetMultiSamples(0)
     plotter.show()

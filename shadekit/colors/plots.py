@@ -179,7 +179,13 @@ def _tube(pv, points, radius, rgb=None):
     return line.tube(radius=radius, n_sides=12)
 
 
-def _add_hexcone_scene(plotter, pv, model: str, path_colours, opacity: float, text_scale: float = 1.0):
+def _add_hexcone_scene(plotter, pv, model: str, path_colours, opacity: float):
+    """Draw one solid with its axis, rings, chords and paths; return its labels and the lines to keep clear.
+
+    Labels are (world anchor, text, preferred side); they are placed once the camera is
+    final (:func:`shadekit.plots.labels.place_labels`), so that none overlaps another.
+    """
+    labels, lines = [], []
     to_xyz = hexcone_xyz if model == "hsv" else double_hexcone_xyz
     to_model = rgb_to_hsv if model == "hsv" else rgb_to_hls
     mesh = hexcone_mesh() if model == "hsv" else double_hexcone_mesh()
@@ -190,6 +196,7 @@ def _add_hexcone_scene(plotter, pv, model: str, path_colours, opacity: float, te
     axis_points = np.stack([np.zeros_like(z), np.zeros_like(z), z], axis=-1)
     plotter.add_mesh(_tube(pv, axis_points, 0.018, np.repeat(z[:, None], 3, axis=1)),
                      scalars="rgb", rgb=True, lighting=False)
+    lines.append(axis_points)
 
     # Rings at several V (or L) levels, on the surface (S = 1).
     hue = np.linspace(0, 360, 361)
@@ -202,9 +209,8 @@ def _add_hexcone_scene(plotter, pv, model: str, path_colours, opacity: float, te
                                                -1))
         ring[:, :2] *= 1.004
         plotter.add_mesh(_tube(pv, ring, 0.006), color="black")
-        label = f"{'V' if model == 'hsv' else 'L'} = {level:g}"
-        plotter.add_point_labels([ring[210] * [1.06, 1.06, 1]], [label], font_size=max(7, round(13 * text_scale)),
-                                 show_points=False, shape=None, always_visible=True)
+        # Beside the ring's corner at hue 240 (blue), on the solid's left silhouette: outside the solid.
+        labels.append((ring[240], f"{'V' if model == 'hsv' else 'L'} = {level:g}", "left"))
 
     # Complementary pairs: chords through the axis on the widest hexagon.
     level = 1.0 if model == "hsv" else 0.5
@@ -215,6 +221,7 @@ def _add_hexcone_scene(plotter, pv, model: str, path_colours, opacity: float, te
         ends_model[:, 0] = wrap_hue(ends_model[:, 0])
         ends = to_xyz(ends_model)
         plotter.add_mesh(_tube(pv, ends + [0, 0, 0.003], 0.007), color=(0.25, 0.25, 0.25))
+        lines.append(np.linspace(ends[0], ends[1], 9))
         to_rgb = hsv_to_rgb if model == "hsv" else hls_to_rgb
         for point, rgb in zip(ends, to_rgb(ends_model)):
             plotter.add_mesh(pv.Sphere(radius=0.035, center=point), color=tuple(rgb))
@@ -223,13 +230,9 @@ def _add_hexcone_scene(plotter, pv, model: str, path_colours, opacity: float, te
     corners_model = np.array([[h, 1.0, level] for h in _HUE_NAMES], dtype=float)
     if model == "hls":
         corners_model = corners_model[:, [0, 2, 1]]
-    corners = to_xyz(corners_model) * [1.16, 1.16, 1]
-    plotter.add_point_labels(corners, [f"{n} {h}\N{DEGREE SIGN}" for h, n in _HUE_NAMES.items()],
-                             font_size=max(7, round(14 * text_scale)), show_points=False, shape_opacity=0.6,
-                             always_visible=True)
-    ends = [[0, 0, -0.06], [0, 0, 1.08]]
-    plotter.add_point_labels(ends, ["black", "white"], font_size=max(7, round(14 * text_scale)), show_points=False,
-                             shape_opacity=0.6, always_visible=True)
+    corners = to_xyz(corners_model)
+    labels += [(corner, f"{n} {h}\N{DEGREE SIGN}", "out") for corner, (h, n) in zip(corners, _HUE_NAMES.items())]
+    labels += [((0.0, 0.0, 0.0), "black", "down"), ((0.0, 0.0, 1.0), "white", "up")]
 
     # The RGB path (straight in the cube) and the model's path between two colours.
     c1, c2 = (np.asarray(c, dtype=float) for c in path_colours)
@@ -238,14 +241,50 @@ def _add_hexcone_scene(plotter, pv, model: str, path_colours, opacity: float, te
         rgb = interpolate(c1, c2, t, space=space)
         points = to_xyz(to_model(rgb, undefined_hue=0.0))
         plotter.add_mesh(_tube(pv, points, 0.016), color=colour, label=name)
+        lines.append(points)
     for c in (c1, c2):
         plotter.add_mesh(pv.Sphere(radius=0.045, center=to_xyz(to_model(c, undefined_hue=0.0))),
                          color=tuple(c))
+    return labels, lines
+
+
+def _display(renderer, xyz) -> np.ndarray:
+    """World points -> viewport pixels (x right, y up) with the renderer's current camera."""
+    x0, y0 = (renderer.GetViewport()[i] * renderer.GetRenderWindow().GetSize()[i] for i in (0, 1))
+    out = []
+    for point in np.atleast_2d(np.asarray(xyz, float)):
+        renderer.SetWorldPoint(*point, 1.0)
+        renderer.WorldToDisplay()
+        x, y, _ = renderer.GetDisplayPoint()
+        out.append((x - x0, y - y0))
+    return np.array(out)
+
+
+def _place_hexcone_labels(renderer, labels, lines, *, font_size: int, avoid) -> None:
+    """Place the solid's labels on their preferred sides, clear of each other, the tubes and the texts."""
+    from shadekit.plots.labels import place_labels  # noqa: PLC0415
+
+    centre = _display(renderer, [(0.0, 0.0, 0.5)])[0]
+    keep_clear = list(avoid)
+    for line in lines:  # small boxes along the tubes: no label on a tube
+        for x, y in _display(renderer, line):
+            keep_clear.append((x - 3, y - 3, x + 3, y + 3))
+    placed = []
+    for xyz, text, side in labels:
+        anchor = _display(renderer, [xyz])[0]
+        if side == "out":
+            direction = anchor - centre
+            direction = direction / max(np.hypot(*direction), 1e-9)
+        else:
+            direction = {"left": (-1.0, 0.0), "up": (0.0, 1.0), "down": (0.0, -1.0)}[side]
+        placed.append((xyz, text, tuple(direction)))
+    place_labels(renderer, placed, font_size=font_size, color=(0.0, 0.0, 0.0), background=(0.86, 0.86, 0.86),
+                 avoid=keep_clear)
 
 
 #: Directions from each solid toward the eye in :func:`plot_hexcones`: a side elevation,
 #: low enough that both solids read as cones, high enough to see into the top hexagon.
-HEXCONE_VIEW = {"hsv": (0.62, -0.78, 0.3), "hls": (0.62, -0.78, 0.22)}
+HEXCONE_VIEW = {"hsv": (0.62, -0.78, 0.3), "hls": (0.62, -0.78, 0.33)}
 
 
 def _label_anchors(model: str) -> np.ndarray:
@@ -284,7 +323,10 @@ def plot_hexcones(filename=None, *, path_colours=DEFAULT_PATH_COLOURS, opacity: 
     window_size : (int, int), default (1600, 500)
         Image size in pixels. Each solid is seen from a side elevation
         (:data:`HEXCONE_VIEW`) and framed so that it, its apexes and its labels
-        fill its half of the image (:func:`shadekit.scenes.fit_camera`).
+        fill its half of the image between the title and the footer
+        (:func:`shadekit.scenes.fit_camera`); the labels are placed from the boxes
+        VTK reports so that none overlaps another, a tube or the frame
+        (:func:`shadekit.plots.labels.place_labels`).
 
     Returns
     -------
@@ -296,35 +338,48 @@ def plot_hexcones(filename=None, *, path_colours=DEFAULT_PATH_COLOURS, opacity: 
     >>> from shadekit.colors.plots import plot_hexcones
     >>> plot_hexcones("hexcones.png")  # doctest: +SKIP
     """
+    from shadekit.plots.labels import add_label, fit_font_size  # noqa: PLC0415
+    from shadekit.scenes import fit_camera  # noqa: PLC0415
+
     pv = _pyvista()
     plotter = pv.Plotter(shape=(1, 2), off_screen=filename is not None, window_size=window_size,
                          border=False)
     c1, c2 = (tuple(float(v) for v in c) for c in path_colours)
+    width, height = window_size[0] // 2, window_size[1]
+    scale = min(width / 800, height / 500)  # text in proportion to the panel (1600 x 500 window: 1)
     for column, (model, title) in enumerate(
         [("hsv", "HSV hexcone: 0 <= V <= 1, 0 <= S <= 1, 0 <= H < 360"),
          ("hls", "HLS double hexcone: pure hues at L = 0.5, S = 1")]
     ):
         plotter.subplot(0, column)
         plotter.set_background("white")
-        # Label sizes are in pixels: scale them with the window, as the solid is.
-        _add_hexcone_scene(plotter, pv, model, (c1, c2), opacity, text_scale=min(window_size[0] / 1600, 1.5))
-        # Text sizes are in points: scale them with the window so titles fit any size.
-        plotter.add_text(title, font_size=max(6, round(13 * (window_size[0] / 1600) ** 1.5)), color="black",
-                         position="upper_edge")
-        plotter.add_text(
-            f"white tube: RGB path, black tube: {model.upper()} path\n"
-            f"from ({c1[0]:g}, {c1[1]:g}, {c1[2]:g}) to ({c2[0]:g}, {c2[1]:g}, {c2[2]:g});"
-            " grey chords: complements",
-            font_size=10, color="black", position="lower_left",
-        )
-        from shadekit.scenes import fit_camera  # noqa: PLC0415
-
+        renderer = plotter.renderer
+        labels, lines = _add_hexcone_scene(plotter, pv, model, (c1, c2), opacity)
+        title_size = fit_font_size(renderer, title, max(8, round(26 * scale)), width - 8)
+        title_actor = add_label(renderer, title, (width / 2, height - 3), font_size=title_size, color=(0, 0, 0),
+                                justify="center", valign="top")
+        footer = (f"white tube: RGB path, black tube: {model.upper()} path\n"
+                  f"from ({c1[0]:g}, {c1[1]:g}, {c1[2]:g}) to ({c2[0]:g}, {c2[1]:g}, {c2[2]:g});"
+                  " grey chords: complements")
+        footer_size = fit_font_size(renderer, footer.split("\n")[1], max(7, round(15 * scale)), width - 8)
+        footer_actor = add_label(renderer, footer, (4, 3), font_size=footer_size, color=(0, 0, 0))
+        boxes = []
+        for actor in (title_actor, footer_actor):
+            box = [0.0] * 4
+            actor.GetBoundingBox(renderer, box)
+            px, py = actor.GetPosition()
+            boxes.append((px + box[0], py + box[2], px + box[1], py + box[3]))
+        # Frame the solid between the title and the footer.
+        top, bottom = boxes[0][1] - 4, boxes[1][3] + 4
+        band = (top - bottom) / height
         camera = fit_camera(_label_anchors(model), direction=HEXCONE_VIEW[model], view_up=(0, 0, 1),
-                            size=(window_size[0] // 2, round(0.84 * window_size[1])), fill=0.9, view_angle=20.0)
+                            size=(width, round(band * height)), fill=0.86, view_angle=20.0)
         plotter.camera_position = [camera.position, camera.focal_point, camera.view_up]
-        # Framed in the middle 84 % of the height: room for the title above and the footer below.
-        plotter.camera.view_angle = 2 * np.degrees(np.arctan(np.tan(np.radians(camera.view_angle / 2)) / 0.84))
+        plotter.camera.view_angle = 2 * np.degrees(np.arctan(np.tan(np.radians(camera.view_angle / 2)) / band))
+        # Centre the band between title and footer: shift the view window vertically.
+        plotter.camera.SetWindowCenter(0.0, (top + bottom) / height - 1.0)
         plotter.camera.reset_clipping_range()
+        _place_hexcone_labels(renderer, labels, lines, font_size=max(7, round(15 * scale)), avoid=boxes)
     return _show_plotter(plotter, filename)
 
 

@@ -5,11 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
-__all__ = ["add_image", "add_signed_colorbar", "difference_heatmap", "image_panels", "signed_colorbar_colors",
+from shadekit.plots.labels import _viewport_pixels, add_label, fit_font_size, text_size
+
+__all__ = ["add_image", "add_signed_colorbar", "add_title", "difference_heatmap", "image_panels", "signed_colorbar_colors",
            "signed_difference"]
 
 
-def add_image(plotter: pv.Plotter, image: np.ndarray, title: str | None = None, *, font_size: int = 9) -> None:
+def add_image(plotter: pv.Plotter, image: np.ndarray, title: str | None = None, *, font_size: int = 18) -> None:
     """Draw an image in the plotter's active renderer, pixel for pixel.
 
     The recipe of ARCHITECTURE.md: a ``pv.ImageData`` with one cell per pixel,
@@ -21,8 +23,9 @@ def add_image(plotter: pv.Plotter, image: np.ndarray, title: str | None = None, 
     image : numpy.ndarray of uint8, shape (H, W, 3)
         Row 0 at the top.
     title : str, optional
-        Written at the top edge.
+        Written centred at the top edge, on a dark band, shrunk until it fits the panel's width.
     font_size : int, keyword-only
+        Title size in pixels (the largest used).
 
     Returns
     -------
@@ -42,7 +45,7 @@ def add_image(plotter: pv.Plotter, image: np.ndarray, title: str | None = None, 
     grid.cell_data["pixels"] = np.flipud(image).reshape(-1, 3)
     plotter.add_mesh(grid, scalars="pixels", rgb=True, lighting=False, show_scalar_bar=False)
     if title:
-        plotter.add_text(title, position="upper_edge", font_size=font_size, color="white")
+        add_title(plotter.renderer, title, font_size=font_size)
     camera = plotter.camera
     camera.ParallelProjectionOn()
     camera.SetFocalPoint(width / 2, height / 2, 0.0)
@@ -51,6 +54,31 @@ def add_image(plotter: pv.Plotter, image: np.ndarray, title: str | None = None, 
     camera.SetParallelScale(height / 2)
     camera.SetClippingRange(0.5, 1.5)
     plotter.renderer.camera_set = True
+
+
+def add_title(renderer, title: str, *, font_size: int = 18, color=(1.0, 1.0, 1.0), background=(0.0, 0.0, 0.0)):
+    """A title centred at the top of the renderer's viewport, shrunk to fit its width.
+
+    Parameters
+    ----------
+    renderer : pyvista.Renderer
+    title : str
+        May hold several lines; each is fitted.
+    font_size : int, keyword-only
+        The largest size (pixels).
+    color, background : RGB triples, keyword-only
+        Text colour and the translucent band behind it.
+
+    Returns
+    -------
+    vtkTextActor
+    """
+    x0, y0, x1, y1 = _viewport_pixels(renderer)
+    width, height = x1 - x0, y1 - y0
+    longest = max(title.split("\n"), key=len)
+    size = fit_font_size(renderer, longest, font_size, width - 8)
+    return add_label(renderer, title, (width / 2, height - 2), font_size=size, color=color, justify="center",
+                     valign="top", background=background, background_opacity=0.55)
 
 
 def difference_heatmap(a: np.ndarray, b: np.ndarray, *, scale: float = 16.0, mask=None) -> np.ndarray:
@@ -154,11 +182,13 @@ def signed_colorbar_colors(scale: float = 16.0) -> tuple[np.ndarray, np.ndarray]
 
 def add_signed_colorbar(plotter: pv.Plotter, *, scale: float = 16.0,
                         title: str = "shadekit minus VTK (grey levels of 255)", position=(0.04, 0.2),
-                        size=(0.45, 0.5), font_size: int = 10) -> None:
+                        size=(0.45, 0.5), font_size: int = 14) -> None:
     """A horizontal colour bar of :func:`signed_difference`'s colours, in signed grey levels.
 
-    Drawn in the plotter's active renderer (normalised viewport coordinates); labels
-    at -scale, -scale/2, 0, +scale/2, +scale; differences beyond +-scale have the end colours.
+    Drawn in the plotter's active renderer, which it fills with one image (the bar on
+    black, pixel for pixel); the title above the bar and the labels under it
+    (-scale, -scale/2, 0, +scale/2, +scale) are text actors whose boxes do not overlap.
+    Differences beyond +-scale have the end colours.
 
     Parameters
     ----------
@@ -167,9 +197,9 @@ def add_signed_colorbar(plotter: pv.Plotter, *, scale: float = 16.0,
         The ``scale`` the difference maps were drawn with.
     title : str, keyword-only
     position, size : (float, float), keyword-only
-        Lower-left corner and size of the bar with its labels, in the renderer's viewport.
+        Lower-left corner and size of the bar with its title and labels, in the renderer's viewport.
     font_size : int, keyword-only
-        Label size in points (the title is the same size).
+        Label size in pixels (the title is fitted to the bar's width, at most this size).
 
     Returns
     -------
@@ -181,38 +211,32 @@ def add_signed_colorbar(plotter: pv.Plotter, *, scale: float = 16.0,
     >>> add_signed_colorbar(pl)
     >>> pl.close()
     """
-    import vtk
-
     levels, colors = signed_colorbar_colors(scale)
-    table = vtk.vtkLookupTable()
-    table.SetNumberOfTableValues(len(levels))
-    table.SetTableRange(-scale, scale)
-    for index, color in enumerate(colors):
-        table.SetTableValue(index, *(color / 255.0), 1.0)
-    table.Build()
-    bar = vtk.vtkScalarBarActor()
-    bar.SetLookupTable(table)
-    bar.SetOrientationToHorizontal()
-    bar.SetTitle(title)
-    bar.SetNumberOfLabels(5)
-    bar.SetLabelFormat("%+.0f")
-    bar.SetMaximumNumberOfColors(len(levels))
-    bar.SetPosition(*position)
-    bar.SetPosition2(*size)
-    bar.SetBarRatio(0.35)
-    bar.UnconstrainedFontSizeOn()
-    for text in (bar.GetTitleTextProperty(), bar.GetLabelTextProperty()):
-        text.SetColor(1.0, 1.0, 1.0)
-        text.SetFontSize(font_size)
-        text.BoldOff()
-        text.ItalicOff()
-        text.ShadowOff()
-    bar.SetTextPositionToPrecedeScalarBar()
-    plotter.add_actor(bar, reset_camera=False, name="signed_colorbar")
+    renderer = plotter.renderer
+    vx0, vy0, vx1, vy1 = _viewport_pixels(renderer)
+    width, height = int(round(vx1 - vx0)), int(round(vy1 - vy0))
+    left, bottom = position[0] * width, position[1] * height
+    bar_width, box_height = size[0] * width, size[1] * height
+    label_height = text_size(renderer, "+16", font_size)[1]
+    bar_bottom = bottom + label_height + 3
+    bar_top = max(bar_bottom + 4, bottom + box_height - label_height - 4)
+    image = np.zeros((height, width, 3), np.uint8)
+    columns = np.arange(int(np.ceil(left)), int(np.floor(left + bar_width)))
+    index = np.clip(((columns + 0.5 - left) / bar_width * len(levels)).astype(int), 0, len(levels) - 1)
+    rows = slice(height - int(round(bar_top)), height - int(round(bar_bottom)))  # row 0 at the top
+    image[rows, columns] = colors[index][None]
+    add_image(plotter, image)
+    n = int(levels[-1])
+    for value in sorted({-n, -(n // 2), 0, n // 2, n}):
+        x = left + (value + n + 0.5) / len(levels) * bar_width
+        add_label(renderer, f"{value:+d}", (x, bottom), font_size=font_size, justify="center", valign="bottom")
+    add_label(renderer, title, (left + bar_width / 2, bar_top + 3),
+              font_size=fit_font_size(renderer, title, font_size, bar_width), justify="center", valign="bottom")
 
 
 def image_panels(panels: list[tuple[str, np.ndarray]], *, columns: int, footer: str | None = None,
-                 footer_panel: int = -1, strip: int = 0, off_screen: bool = True) -> pv.Plotter:
+                 footer_panel: int = -1, strip: int = 0, off_screen: bool = True, title_size: int = 18,
+                 footer_size: int = 14) -> pv.Plotter:
     """A plotter with one titled image per subplot, row-major, all the size of the first.
 
     Parameters
@@ -228,6 +252,8 @@ def image_panels(panels: list[tuple[str, np.ndarray]], *, columns: int, footer: 
         Height in pixels of a strip under the panels, across the whole width (0: none);
         it is the active renderer of the returned plotter, for a colour bar or notes.
     off_screen : bool, keyword-only
+    title_size, footer_size : int, keyword-only
+        The largest font sizes (pixels) of the titles and the footer; each is shrunk to fit.
 
     Returns
     -------
@@ -258,14 +284,19 @@ def image_panels(panels: list[tuple[str, np.ndarray]], *, columns: int, footer: 
     for index, (title, image) in enumerate(panels):
         plotter.subplot(index // columns, index % columns)
         plotter.set_background("black")
-        add_image(plotter, image, title)
+        add_image(plotter, image, title, font_size=title_size)
     if strip:
         plotter.subplot(rows, 0)
         plotter.set_background("black")
         if footer:
-            plotter.add_text(footer, position=(int(0.55 * columns * width), 4), font_size=8, color="white")
+            longest = max(footer.split("\n"), key=len)
+            add_label(plotter.renderer, footer, (int(0.55 * columns * width), strip / 2), valign="center",
+                      font_size=fit_font_size(plotter.renderer, longest, footer_size, 0.44 * columns * width))
     elif footer:
         index = footer_panel % len(panels)
         plotter.subplot(index // columns, index % columns)
-        plotter.add_text(footer, position="lower_left", font_size=8, color="white")
+        longest = max(footer.split("\n"), key=len)
+        add_label(plotter.renderer, footer, (4, 4), font_size=fit_font_size(plotter.renderer, longest, footer_size,
+                                                                            width - 8),
+                  background=(0.0, 0.0, 0.0), background_opacity=0.55)
     return plotter
