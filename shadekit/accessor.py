@@ -61,6 +61,61 @@ class ShadekitAccessor:
                       ambient=ambient)
         return shade(scene, model)
 
+    def course_shading(self, actor, scene: Scene | None = None, model: str = "phong", *,
+                       material: Material | None = None, lights=None, plotter=None):
+        """Make ``actor`` (e.g. from ``plotter.add_mesh(mesh)``) draw this mesh with the course's ``model``.
+
+        VTK then lights it as shadekit does (:mod:`shadekit.course_shader`): flat at the
+        face centroids, the true Gouraud, Phong with Blinn, clamped attenuation and
+        coloured lights, Kay's transparency; the camera can be turned interactively.
+
+        Parameters
+        ----------
+        actor : vtk.vtkActor or pyvista.Actor
+            Its mapper is replaced by one drawing this mesh with the arrays the shaders read.
+        scene : Scene, optional
+            Lights, ambient and material (of its first surface); default
+            :func:`shadekit.mesh_scene` of this mesh.
+        model : {"flat", "gouraud", "phong"}
+        material : Material, optional, keyword-only
+            Instead of the scene's.
+        lights : sequence of lights, optional, keyword-only
+            Instead of the scene's.
+        plotter : pyvista.Plotter, optional, keyword-only
+            The window the actor is in: V then follows its camera as it is turned
+            (without it V comes from the scene's camera).
+
+        Returns
+        -------
+        vtk.vtkActor
+            ``actor``.
+
+        Examples
+        --------
+        >>> import pyvista as pv
+        >>> import shadekit
+        >>> mesh = pv.Sphere()
+        >>> plotter = pv.Plotter(off_screen=True, window_size=(40, 30))
+        >>> actor = mesh.shadekit.course_shading(plotter.add_mesh(mesh), model="gouraud", plotter=plotter)
+        >>> plotter.screenshot(return_img=True).shape
+        (30, 40, 3)
+        >>> plotter.close()
+        """
+        import vtk
+
+        from shadekit.course_shader import course_mesh, course_shading
+
+        scene = scene if scene is not None else mesh_scene(self._mesh)
+        if not isinstance(scene, Scene):
+            raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
+        surface = Surface(self._mesh, material or scene.surfaces[0].material)
+        scene = Scene([surface], scene.lights if lights is None else lights, scene.camera, ambient=scene.ambient,
+                      size=scene.size, background=scene.background)
+        mapper = vtk.vtkPolyDataMapper()
+        mapper.SetInputData(course_mesh(surface, model))
+        actor.SetMapper(mapper)
+        return course_shading(actor, scene, model, renderer=None if plotter is None else plotter.renderer)
+
     def preparation(self, *, normals: str = "mean", weld: bool = False,
                     feature_angle: float | None = None) -> PreparationReport:
         """What :func:`shadekit.prepare_mesh` would change on this mesh.

@@ -284,8 +284,8 @@ def surface_actor(surface, ambient, interpolation: str = "phong", *, mesh: pv.Po
     return actor
 
 
-def vtk_render(scene: Scene, interpolation: str = "phong") -> np.ndarray:
-    """Draw ``scene`` with VTK's built-in flat, "Gouraud" or Phong shading.
+def vtk_render(scene: Scene, interpolation: str = "phong", shader: str = "vtk") -> np.ndarray:
+    """Draw ``scene`` with VTK's built-in flat, "Gouraud" or Phong shading, or with the course's.
 
     Parameters
     ----------
@@ -293,6 +293,12 @@ def vtk_render(scene: Scene, interpolation: str = "phong") -> np.ndarray:
     interpolation : {"flat", "gouraud", "phong"}
         VTK's property interpolation. In VTK's OpenGL2 backend "gouraud" and "phong"
         give identical pixels: both interpolate normals and light per fragment.
+    shader : {"vtk", "course"}
+        ``"vtk"``: VTK's own lighting (above). ``"course"``: VTK draws the course's models
+        through shader replacements (:mod:`shadekit.course_shader`): flat at the face
+        centroid, the true Gouraud (the model per vertex, colours interpolated), Phong
+        with the lum gate, clamped attenuation, Blinn and Kay's transparency; its pixels
+        equal ``shadekit.render(scene, interpolation).to_uint8()`` within a grey level.
 
     Returns
     -------
@@ -303,7 +309,8 @@ def vtk_render(scene: Scene, interpolation: str = "phong") -> np.ndarray:
     -----
     VTKFidelityWarning
         Where VTK cannot express the scene (Blinn, shininess above 128, a clamped
-        attenuation that matters); the message says what VTK drew instead.
+        attenuation that matters); the message says what VTK drew instead. Never
+        with ``shader="course"``, which draws all of these.
 
     Examples
     --------
@@ -317,6 +324,11 @@ def vtk_render(scene: Scene, interpolation: str = "phong") -> np.ndarray:
     if not isinstance(scene, Scene):
         raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
     as_choice(interpolation, "interpolation", ("flat", "gouraud", "phong"))
+    as_choice(shader, "shader", ("vtk", "course"))
+    if shader == "course":
+        from shadekit.course_shader import course_render  # it builds on this module
+
+        return course_render(scene, interpolation)
     fidelity_warnings(scene)
     plotter = scene_plotter(scene)
     for surface in scene.surfaces:
