@@ -11,7 +11,8 @@ ordered and painter's compositing and the refraction tracer; both take ``--worke
 local Dask cluster) or ``--scheduler ADDRESS`` (an existing one). ``shadekit render MESH
 --model phong --out FILE.png`` renders one picture; ``--orbit N --out DIR`` renders N frames
 of a light orbiting the mesh, in parallel with ``--workers`` or ``--scheduler``, and an
-animated GIF.
+animated GIF. ``shadekit view [MESH] [--port N] [--host 127.0.0.1]`` serves a browser view
+(trame) of VTK's shading beside shadekit's, with the light and the material under control.
 """
 
 from __future__ import annotations
@@ -241,6 +242,12 @@ def _parser() -> argparse.ArgumentParser:
     _add_engine(render)
     hexcone = commands.add_parser("hexcone", parents=[debug], help="the HSV hexcone and the HLS double hexcone, side by side")
     hexcone.add_argument("--out", default="hexcone.png", help="figure path (PNG)")
+    view = commands.add_parser("view", parents=[debug],
+                               help="a browser view: VTK's shading beside shadekit's, the light moves (trame)")
+    view.add_argument("mesh", nargs="?", help="a mesh file pyvista can read; the built-in scene if omitted")
+    view.add_argument("--port", type=int, default=8080, help="TCP port (0: a free one)")
+    view.add_argument("--host", default="127.0.0.1", help="interface to bind (loopback unless told otherwise)")
+    view.add_argument("--size", nargs=2, type=int, metavar=("W", "H"), help="picture size in pixels (400 300)")
     return parser
 
 
@@ -334,6 +341,31 @@ def _compare(args) -> int:
     return 0
 
 
+def _view(args) -> int:
+    if not 0 <= args.port <= 65535:
+        raise ValueError(f"--port must be in [0, 65535], got {args.port}")
+    size = tuple(args.size) if args.size else (400, 300)
+    from shadekit.limits import check_frame
+
+    check_frame(*size, what="picture")
+    mesh = read_mesh(args.mesh) if args.mesh else None
+    try:
+        import trame  # noqa: F401
+        import trame_vtk  # noqa: F401
+        import trame_vuetify  # noqa: F401
+    except ImportError as error:
+        raise ValueError(f"the viewer needs trame, trame-vtk and trame-vuetify ({error}): "
+                         "python -m pip install trame trame-vtk trame-vuetify") from None
+    from shadekit.viewer import serve
+
+    try:
+        serve(mesh, port=args.port, host=args.host, size=size)
+    except KeyboardInterrupt:
+        pass
+    print("shadekit view: stopped")
+    return 0
+
+
 def _one_line(error: BaseException) -> str:
     text = " ".join(str(error).split())
     return text or type(error).__name__
@@ -363,7 +395,7 @@ def main(argv: list[str] | None = None) -> int:
     """
     args = _parser().parse_args(argv)
     command = args.command if args.command != "bench" else f"bench {args.bench_command}"
-    run = {"compare": _compare, "hexcone": _hexcone, "bench": _bench, "render": _render}[args.command]
+    run = {"compare": _compare, "hexcone": _hexcone, "bench": _bench, "render": _render, "view": _view}[args.command]
     try:
         return run(args)
     except (ValueError, TypeError, OSError) as error:  # bad input: one line, not a traceback
