@@ -43,6 +43,7 @@ import pyvista as pv
 import vtk
 
 from shadekit._validate import as_choice
+from shadekit.compare import difference_stats
 from shadekit.lighting.model import SPECULAR_CUTOFF
 from shadekit.plan import plan as make_plan
 from shadekit.scene import Material, Scene, Surface
@@ -539,7 +540,7 @@ def interior_pixels(covered, surface_id) -> np.ndarray:
 
 
 def agreement(first, second, where) -> dict:
-    """How far two uint8 pictures differ on the pixels ``where``: the share within 1 grey level and more.
+    """:func:`shadekit.compare.difference_stats` of two uint8 pictures on ``where``, with the full distribution.
 
     Parameters
     ----------
@@ -550,23 +551,22 @@ def agreement(first, second, where) -> dict:
     Returns
     -------
     dict
-        ``pixels`` (how many compared), ``within_1`` (share whose largest channel
-        difference is at most 1 level), ``max`` (largest difference, levels) and
+        ``pixels`` (how many compared), ``max`` and ``mean`` (largest channel
+        difference, grey levels), ``within_1`` (share at most 1 level apart) and
         ``histogram`` (pixels at 0, 1, 2, ... levels, up to ``max``).
 
     Examples
     --------
     >>> a = np.zeros((2, 2, 3), np.uint8); b = a.copy(); b[0, 0] = 2
     >>> agreement(a, b, np.ones((2, 2), bool))
-    {'pixels': 4, 'within_1': 0.75, 'max': 2, 'histogram': [3, 0, 1]}
+    {'pixels': 4, 'max': 2, 'mean': 0.5, 'within_1': 0.75, 'histogram': [3, 0, 1]}
     """
     first, second = np.asarray(first), np.asarray(second)
     where = np.asarray(where, bool)
     if first.shape != second.shape or first.shape[:2] != where.shape or first.shape[-1:] != (3,):
         raise ValueError(f"first and second must be (H, W, 3) and where (H, W), got {first.shape}, {second.shape} and "
                          f"{where.shape}")
-    difference = np.abs(first.astype(np.int64) - second.astype(np.int64)).max(axis=-1)[where]
-    if difference.size == 0:
+    if not where.any():
         raise ValueError("where selects no pixel")
-    return {"pixels": int(difference.size), "within_1": float((difference <= 1).mean()), "max": int(difference.max()),
-            "histogram": np.bincount(difference).tolist()}
+    difference = np.abs(first.astype(np.int64) - second.astype(np.int64)).max(axis=-1)[where]
+    return difference_stats(first, second, where) | {"histogram": np.bincount(difference).tolist()}
