@@ -259,7 +259,7 @@ class ViewerModel:
             renderer.AddLight(vtk_light(light))
         renderer.ResetCameraClippingRange = lambda *args: None
         self.plotter.camera.SetClippingRange(*scene.clipping_range())
-        self.plotter.render()
+        self.plotter.render()  # the screenshot alone reads the last picture, not this one
         return np.ascontiguousarray(self.plotter.screenshot(return_img=True)[..., :3])
 
     def update(self, state: ViewerState) -> Update:
