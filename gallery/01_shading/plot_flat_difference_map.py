@@ -7,7 +7,16 @@ VTK's flat setting keeps the face normal but takes L and V at every fragment. Wi
 a directional light and no highlight the two coincide (shadekit matches VTK within
 one grey level); with a point light and a highlight they do not. This map measures
 by how much: on a coarse ellipsoid (large faces: L and V vary across each) and on
-the bunny (tiny faces: almost no difference) when the shared meshes are present.
+a fine mesh (small faces: almost no difference): the Stanford bunny when the shared
+meshes are there, else pyvista's bundled ant (the script says which).
+
+**How to read this figure.** One row per case: shadekit's flat picture, VTK's, and
+the per-pixel difference between them (largest channel, grey levels of 255, silhouette
+pixels left out and shown white). Every row's map uses the same colour bar, so the
+rows compare directly: the first row is black (the models coincide under a
+directional light without a highlight), the second bright inside every large face
+(L and V taken at the centroid against per fragment), the third nearly black again
+(small faces: the centroid is close to every fragment).
 """
 
 # %%
@@ -23,13 +32,15 @@ import pyvista as pv  # noqa: E402
 
 import shadekit  # noqa: E402
 from shadekit.compare import difference_stats, interior_mask  # noqa: E402
+from shadekit.meshes import find_mesh  # noqa: E402
 from shadekit.vtkref import render_fields, vtk_coverage, vtk_render  # noqa: E402
 
 pv.OFF_SCREEN = True
 out = Path(os.environ.get("SHADEKIT_GALLERY_OUT", "gallery_output"))
 out.mkdir(parents=True, exist_ok=True)
 
-bunny = Path(globals().get("__file__", "plot.py")).resolve().parents[2].parent / "shared" / "meshes" / "stanford-bunny.obj"  # sphinx-gallery: no __file__, the cwd is the script's folder
+# The shared bunny (found beside the checkout or the working directory), else pyvista's ant.
+fine_name, fine_mesh = find_mesh("stanford-bunny", substitute="ant", start=globals().get("__file__"))
 ellipsoid = pv.ParametricEllipsoid(1.5, 1.0, 0.7, u_res=24, v_res=14)
 
 # %%
@@ -40,29 +51,36 @@ cases = {
                                                                       point_light=False),
     "ellipsoid, point light with a highlight": shadekit.mesh_scene(ellipsoid, size=(320, 320)),
 }
-if bunny.is_file():
-    cases["bunny, point light with a highlight"] = shadekit.mesh_scene(pv.read(bunny), size=(320, 320))
+cases[f"{fine_name}, point light with a highlight"] = shadekit.mesh_scene(fine_mesh, size=(320, 320))
 
 # %%
-fig, axes = plt.subplots(len(cases), 3, figsize=(11, 3.7 * len(cases)))
-for row, (title, scene) in zip(axes, cases.items()):
+# Render and measure every case first, so that all rows share one colour scale.
+results = []
+for title, scene in cases.items():
     ours = render_fields(scene, shadekit.shade(scene, "flat"), shadekit.fields.FLAT_RGB)
     theirs = vtk_render(scene, "flat")
     interior = interior_mask(vtk_coverage(scene))
     stats = difference_stats(ours, theirs, interior)
     difference = np.abs(ours.astype(int) - theirs.astype(int)).max(axis=-1).astype(float)
     difference[~interior] = np.nan
+    results.append((title, ours, theirs, difference, stats))
+    print(title, stats)
+top = max(4.0, max(np.nanmax(r[3]) for r in results))
+
+# %%
+fig, axes = plt.subplots(len(cases), 3, figsize=(11, 3.5 * len(cases)), layout="constrained")
+for row, (title, ours, theirs, difference, stats) in zip(axes, results):
     row[0].imshow(ours)
     row[0].set_title(f"shadekit flat\n({title})", fontsize=9)
     row[1].imshow(theirs)
     row[1].set_title("VTK flat", fontsize=9)
-    image = row[2].imshow(difference, cmap="magma", vmin=0, vmax=max(4, np.nanmax(difference)))
-    row[2].set_title(f"|difference| in grey levels\nmax {stats['max']}, mean {stats['mean']}, "
-                     f"{100 * stats['within_1']:.2f} % within 1", fontsize=9)
-    fig.colorbar(image, ax=row[2], fraction=0.046)
-    print(title, stats)
+    magma = plt.get_cmap("magma").with_extremes(bad="white")  # white: silhouette / background, not compared
+    image = row[2].imshow(difference, cmap=magma, vmin=0, vmax=top)
+    row[2].set_title(f"|shadekit - VTK|: max {stats['max']}, mean {stats['mean']},\n"
+                     f"{100 * stats['within_1']:.2f} % within 1 level", fontsize=9)
 for axis in axes.ravel():
     axis.set_axis_off()
-fig.tight_layout()
+fig.colorbar(image, ax=axes[:, 2], shrink=0.6, label="|difference|, grey levels of 255 (largest channel)")
+fig.suptitle("Flat shading: the course's centroid rule against VTK's per-fragment L and V (one colour scale)")
 fig.savefig(out / "flat_difference_map.png", dpi=90)
 plt.close(fig)

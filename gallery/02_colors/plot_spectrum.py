@@ -14,6 +14,16 @@ On the CIE xy diagram the dominant wavelength of a colour is where the ray
 from white through the colour meets the spectral locus, and the excitation
 purity the ratio of the two distances; purples, whose ray meets the line
 of purples, are reported by their complementary wavelength, negative.
+
+**How to read the spectrum figure.** The top strip is the faithful one (add white):
+its triangles mark the seams where the channel that needed the most white changes,
+and its pink-crimson end is correct, not a bug: the displayable colours whose
+dominant wavelength is above 611 nm (the sRGB red primary's) lie between red and
+magenta. The second strip clips instead, as most rainbows on screens do: no pink end,
+but every wavelength above 611 nm becomes the same red and hues shift. The third
+strip gives each wavelength the brightness of equal-power light, V(lambda), which the
+bottom plot draws. **The diagram** is the xy horseshoe with the sRGB triangle; each
+marked colour's ray from white shows its dominant wavelength and purity.
 """
 
 # %%

@@ -25,6 +25,14 @@ and the Stanford bunny over a plane under a directional and a point light, then 
 hard cases: the viewer inside a shadow volume, a point light inside the view, light
 grazing the floor at 3 degrees, a sphere touching the floor, and a cube resting on the
 floor (coplanar faces) under two lights.
+
+**How to read each figure.** Top row: the picture each method makes, with its share of
+wrongly classified pixels and its time in the title. Bottom row: the scene without
+shadows, then each method's mask against the ground truth (dark grey rightly in
+shadow, light grey rightly lit, red a false shadow, blue a missed one). When the caster
+fills little of the frame (the bunny) every panel shows the same enlarged crop; a point
+light inside the view is ringed in yellow; the hard cases carry a line saying what is
+seen, and with two lights each light's own shadow is labelled.
 """
 
 # %%
@@ -34,19 +42,19 @@ from pathlib import Path
 
 import pyvista as pv
 
+from shadekit.meshes import find_mesh
 from shadekit.shadows.comparison import compare_shadows, format_table, shadow_scenes, shadow_table
 
 pv.OFF_SCREEN = True
 out = Path(os.environ.get("SHADEKIT_GALLERY_OUT", "gallery_output"))
 out.mkdir(parents=True, exist_ok=True)
-bunny_file = Path(globals().get("__file__", "plot.py")).resolve().parents[2].parent / "shared" / "meshes" / "stanford-bunny.obj"  # sphinx-gallery: no __file__, the cwd is the script's folder
 
 # %%
-# The scenes, 160 x 120 pixels (the figures draw each pixel as 2 x 2).
-bunny = pv.read(bunny_file) if bunny_file.is_file() else None
-if bunny is None:
-    print(f"stanford-bunny.obj not found in {bunny_file.parent}: the bunny scenes are left out")
-scenes = shadow_scenes((160, 120), bunny=bunny)
+# The scenes, 160 x 120 pixels (the figures draw each pixel as 2 x 2). The bunny comes
+# from the shared meshes; without them pyvista's bundled ant (open shells too) stands in.
+caster_name, caster = find_mesh("stanford-bunny", substitute="ant", start=globals().get("__file__"))
+scenes = {name.replace("bunny", caster_name): scene
+          for name, scene in shadow_scenes((160, 120), bunny=caster).items()}
 
 # %%
 # Compare. VTK's fidelity warnings (here: no spot cone below 90 degrees holds the

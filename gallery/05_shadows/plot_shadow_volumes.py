@@ -15,6 +15,13 @@ shadekit counts every edge with its multiplicity (Aldridge and Woods 2004), so t
 bunny, whose base has holes, needs no special case: its open boundary is a
 silhouette of multiplicity 1, an edge between a lit and an unlit face one of 2.
 Printed below each picture: how z-pass counting agrees with ray-cast ground truth.
+
+**How to read this figure.** The title says how many silhouette edges the caster
+has seen from the light (the yellow ball, labelled). The key in the lower left names
+the colours: follow a view ray from the eye to a floor point; each orange sheet it
+passes adds one, each blue sheet subtracts one; where the count is above zero when it
+reaches the floor, the floor is in shadow. The sheets start at the red silhouette and
+run away from the light, so the shadow on the floor lies between their ends.
 """
 
 # %%
@@ -22,82 +29,38 @@ import os
 import time
 from pathlib import Path
 
-import numpy as np
 import pyvista as pv
 
+from shadekit.meshes import find_mesh
 from shadekit.scene import Scene
+from shadekit.shadows.figures import shadow_volume_figure
 from shadekit.shadows.masks import pixel_shadows, visible_surface
 from shadekit.shadows.scenes import caster_over_plane
-from shadekit.shadows.volumes import shadow_volumes, silhouette_edges
-from shadekit.vtkref import scene_plotter
 
 pv.OFF_SCREEN = True
 out = Path(os.environ.get("SHADEKIT_GALLERY_OUT", "gallery_output"))
 out.mkdir(parents=True, exist_ok=True)
-bunny_file = Path(globals().get("__file__", "plot.py")).resolve().parents[2].parent / "shared" / "meshes" / "stanford-bunny.obj"  # sphinx-gallery: no __file__, the cwd is the script's folder
 
 # %%
-# The scenes: a sphere, and the bunny when the shared meshes are present, over a
-# plane, lit by a point light; the camera is pulled back so the volumes fit.
+# The scenes: a sphere, and the bunny (from the shared meshes, else pyvista's bundled
+# ant, which has holes too), over a plane, lit by a point light.
 view = {"size": (640, 480), "camera_position": (7.0, -9.5, 4.0), "light": "point",
         "light_position": (-2.4, -1.2, 4.8)}
-gaps = {"sphere": 1.0, "bunny": 0.0}
-scenes = {"sphere": caster_over_plane(gap=gaps["sphere"], **view)}
-if bunny_file.is_file():
-    closer = {**view, "camera_position": (3.6, -5.0, 2.6)}
-    scenes["bunny"] = caster_over_plane(pv.read(bunny_file), y_up=True, gap=gaps["bunny"], **closer)
-else:
-    print(f"bunny not found in {bunny_file.parent}: the sphere only")
-
+scenes = {"sphere": caster_over_plane(gap=1.0, **view)}
+found = find_mesh("stanford-bunny", substitute="ant", start=globals().get("__file__"))
+caster_name, caster = found
+scenes[caster_name] = caster_over_plane(caster, y_up=True, gap=0.0, **{**view, "camera_position": (3.6, -5.0, 2.6)})
 
 # %%
 # Draw: the scene lit by VTK (one scene light, as ``vtk_render`` sets it up), the
-# caster's shadow polygons split by facing, its silhouette, the light.
-def vtk_light(light):
-    """The scene's point light as a VTK scene light (no attenuation, no spot cone)."""
-    return pv.Light(position=light.position, focal_point=(0, 0, 0), color=light.color, intensity=light.intensity,
-                    positional=True, cone_angle=180, light_type="scene light")
-
-
-def silhouette_lines(surface, light):
-    edges, multiplicity = silhouette_edges(surface.prepared.points, surface.prepared.triangles, light)
-    lines = pv.PolyData(surface.prepared.points.copy(), lines=np.hstack([np.full((len(edges), 1), 2), edges]).ravel())
-    lines.cell_data["multiplicity"] = multiplicity
-    return lines
-
-
-def draw(scene, name):
-    light = scene.lights[0]
-    plotter = scene_plotter(scene)
-    plotter.renderer.AddLight(vtk_light(light))
-    for surface in scene.surfaces:
-        m = surface.material
-        plotter.add_mesh(surface.prepared.to_polydata(), color=m.color, ambient=float(m.ka[0]),
-                         diffuse=float(m.kd[0]), specular=float(m.ks[0]), specular_power=m.shininess,
-                         smooth_shading=surface.name != "plane")
-    # The polygons end 1.5 units past where the caster's centre ray meets the floor.
-    centre = np.asarray(scene.surfaces[0].mesh.center)
-    light_to_centre = centre - np.asarray(light.position)
-    to_floor = light.position[2] / -light_to_centre[2] * np.linalg.norm(light_to_centre)
-    sides = shadow_volumes(scene, far_distance=to_floor + 1.5, casters=[0])["light 0"]
-    for facing, colour in ((0, (0.2, 0.45, 1.0)), (1, (1.0, 0.5, 0.05))):
-        part = sides.extract_cells(np.flatnonzero(sides["front_facing"] == facing)).extract_surface(algorithm=None)
-        plotter.add_mesh(part, color=colour, opacity=0.3, lighting=False)
-        if name == "sphere":  # the quads' outlines show how the volume is built
-            plotter.add_mesh(part.extract_feature_edges(boundary_edges=True, feature_edges=False,
-                                                        manifold_edges=False, non_manifold_edges=True),
-                             color=colour, line_width=1, opacity=0.6, lighting=False)
-    plotter.add_mesh(silhouette_lines(scene.surfaces[0], light), color=(0.9, 0.05, 0.05),
-                     line_width=3 if name == "sphere" else 1, lighting=False)
-    plotter.add_mesh(pv.Sphere(radius=0.12, center=light.position), color=(1.0, 0.95, 0.2), lighting=False)
+# caster's shadow polygons split by facing, its silhouette, the light
+# (:func:`shadekit.shadows.figures.shadow_volume_figure`).
+for name, scene in scenes.items():
+    plotter = shadow_volume_figure(scene, name=name, outlines=name == "sphere")
     path = out / f"shadow_volumes_{name}.png"
     plotter.screenshot(path)
     plotter.close()
-    print(f"{name}: {silhouette_lines(scene.surfaces[0], light).n_cells} silhouette edges -> {path.name}")
-
-
-for name, scene in scenes.items():
-    draw(scene, name)
+    print(f"{name} -> {path.name}")
 
 # %%
 # The same scenes counted per pixel (z-pass, the viewer-in-volume count included),

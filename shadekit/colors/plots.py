@@ -544,8 +544,10 @@ def plot_spectrum(filename=None, *, start: float = 380.0, stop: float = 780.0, s
 
     Top: each wavelength's colour by the colorimetric route of
     :func:`~shadekit.colors.wavelength_to_rgb` (brightest displayable colour of
-    that chromaticity).  Middle: the same colours at the relative luminance
-    of equal-power light, V(lambda), showing how dim the ends are.
+    that chromaticity, brought into gamut by adding white), its seams marked and
+    explained; below it the common alternative, clipping, with what it costs.
+    Then the add-white colours at the relative luminance of equal-power light,
+    V(lambda), showing how dim the ends are.
     Bottom: V(lambda) itself (CIE 1924), peak 1 at 555 nm, filled with the
     spectrum colours.
 
@@ -567,27 +569,40 @@ def plot_spectrum(filename=None, *, start: float = 380.0, stop: float = 780.0, s
     >>> from shadekit.colors.plots import plot_spectrum
     >>> fig = plot_spectrum(steps=81)
     >>> len(fig.axes)
-    3
+    4
     """
     plt = _pyplot()
     nm = np.linspace(start, stop, steps)
     rgb = wavelength_to_rgb(nm)
+    clipped = wavelength_to_rgb(nm, gamut="clip")
     linear = wavelength_to_rgb(nm, encoded=False)
     luminance = linear @ _tables().rgb_to_xyz[1]
     v = luminous_efficiency(nm)
     equal_power = linear * (v / luminance)[:, None]
     equal_power /= equal_power.max()
-    fig, axes = plt.subplots(3, 1, figsize=(10, 6.2), dpi=110, sharex=True,
-                             gridspec_kw=dict(height_ratios=(1, 1, 3)))
+    # Where adding white changes which channel is most negative: the add-white strip's seams.
+    raw = wavelength_to_rgb(nm, encoded=False, desaturate=False)
+    lowest = np.argmin(raw, axis=-1)
+    seams = nm[1:][np.diff(lowest) != 0]
+    fig, axes = plt.subplots(4, 1, figsize=(10, 7.4), dpi=110, sharex=True,
+                             gridspec_kw=dict(height_ratios=(1, 1, 1, 3)), layout="constrained")
     extent = (start, stop, 0, 1)
     axes[0].imshow(rgb[None], aspect="auto", extent=extent)
-    axes[0].set_title("Spectral colours: CIE 1931 CMFs -> linear sRGB -> add white (into gamut) "
-                      "-> max channel 1 -> sRGB encode", fontsize=9)
-    axes[1].imshow(srgb_encode(equal_power)[None], aspect="auto", extent=extent)
-    axes[1].set_title("Equal-power spectrum: luminance proportional to V(\u03bb)", fontsize=9)
-    for ax in axes[:2]:
+    axes[0].set_title("add white (default, faithful hue): seams at "
+                      + ", ".join(f"{x:.0f}" for x in seams)
+                      + " nm where the most negative channel changes; above 611 nm the in-gamut colours\n"
+                      "of that dominant wavelength lie between red and magenta, hence the pink-crimson end",
+                      fontsize=8.5)
+    for seam in seams:
+        axes[0].plot([seam], [0.0], marker="^", color="black", ms=6, clip_on=False)
+    axes[1].imshow(clipped[None], aspect="auto", extent=extent)
+    axes[1].set_title("clip negative channels (the common display choice): a rainbow without the pink end, "
+                      "but hues shift (every wavelength above 611 nm becomes pure red)", fontsize=8.5)
+    axes[2].imshow(srgb_encode(equal_power)[None], aspect="auto", extent=extent)
+    axes[2].set_title("equal-power spectrum (add white): luminance proportional to V(\u03bb)", fontsize=8.5)
+    for ax in axes[:3]:
         ax.set_yticks([])
-    ax = axes[2]
+    ax = axes[3]
     under_curve = ax.fill_between(nm, v, color="none", lw=0)
     fill = ax.imshow(rgb[None], aspect="auto", extent=(start, stop, 0, 1.0))
     fill.set_clip_path(under_curve.get_paths()[0], transform=ax.transData)
@@ -602,7 +617,7 @@ def plot_spectrum(filename=None, *, start: float = 380.0, stop: float = 780.0, s
     ax.set_ylabel("relative luminous efficiency")
     ax.legend(loc="upper right", fontsize=9)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
+    fig.suptitle("CIE 1931 CMFs -> linear sRGB -> into gamut -> max channel 1 -> sRGB encode", fontsize=10)
     return _save_figure(fig, filename)
 
 

@@ -351,18 +351,35 @@ def luminous_efficiency(nm):
     return _interp_table(nm, _tables().v_lambda)
 
 
-def wavelength_to_rgb(nm, *, encoded: bool = True, desaturate: bool = True):
+#: Ways :func:`wavelength_to_rgb` brings a spectral colour into the sRGB gamut.
+GAMUT_MAPPINGS = ("add_white", "clip")
+
+
+def wavelength_to_rgb(nm, *, encoded: bool = True, desaturate: bool = True, gamut: str = "add_white"):
     """The sRGB colour of monochromatic light, by the colorimetric route.
 
     1. **CMFs -> XYZ**: the CIE 1931 colour matching functions at ``nm``.
     2. **XYZ -> linear sRGB** with the sRGB matrix (D65 white).  Every
        spectral colour lies outside the sRGB triangle, so at least one
        channel is negative.
-    3. **Add white** (``desaturate=True``): subtract the most negative channel
-       from all three, i.e. add the least amount of D65 white that brings the
-       colour into gamut.  The chromaticity moves straight towards the white
-       point, so hue and dominant wavelength are unchanged; only purity is
-       lost.  With ``desaturate=False`` the negative channels are kept.
+    3. **Into gamut** (``desaturate=True``), by ``gamut``:
+
+       - ``"add_white"`` (default, colorimetrically faithful): subtract the most
+         negative channel from all three, i.e. add the least amount of D65 white
+         that brings the colour into gamut.  The chromaticity moves straight
+         towards the white point, so hue and dominant wavelength are unchanged;
+         only purity is lost.  Two consequences look like bugs and are not: the
+         channel that is most negative changes near 465, 550 and 612 nm, so the
+         strip's slope changes there (seams); and above about 611 nm (the
+         dominant wavelength of the sRGB red primary) the colours of that
+         dominant wavelength inside sRGB lie between red and magenta, so the
+         strip turns pink-crimson instead of staying red.
+       - ``"clip"`` (the common display choice): set negative channels to 0.
+         The colour moves to the nearest gamut edge along the channel axes, not
+         toward white: hues shift (every wavelength above ~611 nm becomes pure
+         red, 490-510 nm cyan), but the strip reads as the rainbow one expects.
+
+       With ``desaturate=False`` the negative channels are kept.
     4. **Normalise**: divide by the largest channel, so each wavelength gets
        the brightest colour of its chromaticity (max channel = 1).  The
        brightness the eye would see for equal power is V(lambda) (see
@@ -379,7 +396,9 @@ def wavelength_to_rgb(nm, *, encoded: bool = True, desaturate: bool = True):
     encoded : bool, default True
         Return sRGB-encoded values (True) or linear sRGB (False).
     desaturate : bool, default True
-        Bring the colour into gamut by adding white (step 3).
+        Bring the colour into gamut (step 3).
+    gamut : {"add_white", "clip"}, default "add_white"
+        How (step 3); see above.
 
     Returns
     -------
@@ -403,11 +422,17 @@ def wavelength_to_rgb(nm, *, encoded: bool = True, desaturate: bool = True):
     [[0.435, 0.0, 1.0], [0.0, 1.0, 0.661], [1.0, 0.732, 0.0], [1.0, 0.0, 0.317]]
     >>> np.round(dominant_wavelength(rgb), 6).tolist()  # adding white keeps the hue
     [450.0, 520.0, 580.0, 650.0]
+    >>> np.round(wavelength_to_rgb([650.0], gamut="clip"), 3).tolist()  # clipping: pure red, hue moved
+    [[1.0, 0.0, 0.0]]
     """
+    if gamut not in GAMUT_MAPPINGS:
+        raise ValueError(f"gamut must be one of {GAMUT_MAPPINGS}, got {gamut!r}")
     tables = _tables()
     rgb = wavelength_to_xyz(nm) @ tables.xyz_to_rgb.T
-    if desaturate:
+    if desaturate and gamut == "add_white":
         rgb -= np.minimum(rgb.min(axis=-1, keepdims=True), 0)
+    elif desaturate:
+        rgb = np.maximum(rgb, 0)
     rgb /= rgb.max(axis=-1, keepdims=True)
     return srgb_encode(rgb) if encoded else rgb
 

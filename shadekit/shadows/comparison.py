@@ -51,6 +51,19 @@ from shadekit.vtkref import VTKFidelityWarning, to_display_uint8
 __all__ = ["ShadowComparison", "compare_shadows", "shadow_scenes", "shadow_table", "format_table",
            "METHOD_LABELS"]
 
+#: What to see in the scenes that need a word (the figure writes it on the ground truth).
+SCENE_NOTES = {
+    "viewer in a shadow volume": "The eye is under the sphere (lit from straight\nabove), inside its shadow "
+                                 "volume: z-pass\nstarts at {count}. The sphere is above the view.\nDark: the floor "
+                                 "in its shadow; grey: lit floor",
+    "light in the view": "The point light (yellow ring) is inside the view:\nno VTK spot cone below 90 degrees holds "
+                         "the scene",
+    "grazing light": "Light 3 degrees above the floor: long shadows,\nthe hardest case for a shadow map",
+    "caster touching": "The sphere touches the floor:\nits shadow starts at the contact point",
+    "coplanar faces, two lights": "The cube's bottom face lies in the floor (coplanar);\ntwo lights, two shadows "
+                                  "(labelled)",
+}
+
 #: Display names of the three methods.
 METHOD_LABELS = {"raycast": "ray cast (ground truth)", "zpass": "shadow volumes (z-pass)",
                  "vtk": "VTK shadow map"}
@@ -209,8 +222,45 @@ class ShadowComparison:
         out[false_shadow] = (235, 40, 40)
         return out
 
+    def _crop(self) -> tuple[int, int, int, int]:
+        """The picture's region worth looking at: the caster and its true shadow, padded, at the frame's aspect.
+
+        (x0, y0, x1, y1) pixels, the whole frame when that region fills most of it or the
+        caster is behind the eye.
+        """
+        from shadekit.geometry.camera import world_to_screen  # noqa: PLC0415
+
+        width, height = self.scene.size
+        whole = (0, 0, width, height)
+        corners = np.array(np.meshgrid(*np.reshape(self.scene.surfaces[0].mesh.bounds, (3, 2)))).reshape(3, -1).T
+        screen = world_to_screen(corners, self.scene.camera.view_matrix(),
+                                 self.scene.camera.projection_matrix(width / height, self.scene.clipping_range()),
+                                 (width, height))
+        if np.any(screen[:, 3] <= 0):
+            return whole
+        xs, ys = list(screen[:, 0]), list(screen[:, 1])
+        rows, columns = np.nonzero(self.masks["raycast"].any(axis=0) & self.coverage)
+        if len(rows):
+            xs += [columns.min(), columns.max() + 1]
+            ys += [rows.min(), rows.max() + 1]
+        x0, x1 = max(min(xs), 0), min(max(xs), width)
+        y0, y1 = max(min(ys), 0), min(max(ys), height)
+        w, h = 1.3 * (x1 - x0), 1.3 * (y1 - y0)
+        w, h = max(w, h * width / height), max(h, w * height / width)  # the frame's aspect
+        if w >= 0.7 * width or h >= 0.7 * height:
+            return whole
+        cx = float(np.clip((x0 + x1) / 2, w / 2, width - w / 2))
+        cy = float(np.clip((y0 + y1) / 2, h / 2, height - h / 2))
+        return cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2
+
     def figure(self, *, scale: int = 2, off_screen: bool = True) -> pv.Plotter:
         """A 3 x 2 panel plotter: the three pictures, then the unshadowed one and each method's errors.
+
+        When the caster and its shadow fill a small part of the frame (the bunny), every
+        panel shows the same crop around them, enlarged. A point light inside the view
+        is marked (yellow ring) on every panel; with several lights, each light's own
+        shadow is labelled on the ground truth; scenes that need one get a line saying
+        what is seen (:data:`SCENE_NOTES`).
 
         Parameters
         ----------
@@ -223,31 +273,92 @@ class ShadowComparison:
         pyvista.Plotter
             Not shown; ``screenshot`` it.
         """
-        from shadekit.plots.images import image_panels
+        from shadekit.geometry.camera import world_to_screen  # noqa: PLC0415
+        from shadekit.plots.images import image_panels  # noqa: PLC0415
+        from shadekit.plots.labels import add_label, fit_font_size  # noqa: PLC0415
 
         if isinstance(scale, bool) or not isinstance(scale, (int, np.integer)) or scale < 1:
             raise ValueError(f"scale must be an int >= 1, got {scale!r}")
+        width, height = self.scene.size
+        x0, y0, x1, y1 = self._crop()
+        zoom = width * scale / (x1 - x0)
+        columns = np.clip((x0 + (np.arange(width * scale) + 0.5) / zoom).astype(int), 0, width - 1)
+        rows = np.clip((y0 + (np.arange(height * scale) + 0.5) / zoom).astype(int), 0, height - 1)
+
+        def to_panel(x, y):  # frame pixels -> panel pixels (row 0 at the top)
+            return (x - x0) * zoom, (y - y0) * zoom
+
+        lights_in_view = []
+        for light in self.scene.lights:
+            if isinstance(light, PointLight):
+                sx, sy, depth, w = world_to_screen(np.asarray(light.position, float), self.scene.camera.view_matrix(),
+                                                   self.scene.camera.projection_matrix(width / height,
+                                                                                       self.scene.clipping_range()),
+                                                   (width, height))
+                px, py = to_panel(sx, sy)
+                if w > 0 and 0 <= px < width * scale and 0 <= py < height * scale:
+                    lights_in_view.append((px, py))
+        yy, xx = np.mgrid[0:height * scale, 0:width * scale]
 
         def big(image):
-            return np.repeat(np.repeat(image, scale, axis=0), scale, axis=1)
+            out = image[rows][:, columns].copy()
+            for px, py in lights_in_view:  # a yellow ring round the light
+                ring = np.abs(np.hypot(xx + 0.5 - px, yy + 0.5 - py) - 3.5 * scale) < 0.75 * scale
+                out[ring] = (255, 230, 0)
+            return out
 
         def seconds(method):
             return f"{self.seconds[method]['image']:.3f} s"
 
         percent = {m: 100 * v for m, v in self.misclassified.items()}
+        cropped = (x0, y0, x1, y1) != (0, 0, width, height)
         panels = [
             (f"ray cast (ground truth)\n{100 * self.shadowed_share:.1f} % shadowed, {seconds('raycast')}",
              big(self.images["raycast"])),
             (f"shadow volumes (z-pass)\n{percent['zpass']:.3f} % wrong, {seconds('zpass')}",
              big(self.images["zpass"])),
             (f"VTK shadow map\n{percent['vtk']:.2f} % wrong, {seconds('vtk')}", big(self.images["vtk"])),
-            (f"{self.name}\nno shadows", big(self.images["unshadowed"])),
+            (f"{self.name}\nno shadows" + (f" (zoom x{zoom / scale:.1f})" if cropped else ""),
+             big(self.images["unshadowed"])),
             ("z-pass vs ground truth\nred false shadow, blue missed", big(self.error_image("zpass"))),
             ("VTK vs ground truth\nred false shadow, blue missed", big(self.error_image("vtk"))),
         ]
         footer = (f"times: whole picture, median of {self.repeats}\nruns after an untimed first run (numba)\n"
                   "error maps: olive = no light to shadow")
-        return image_panels(panels, columns=3, footer=footer, footer_panel=3, off_screen=off_screen)
+        plotter = image_panels(panels, columns=3, footer=footer, footer_panel=3, off_screen=off_screen,
+                               title_size=9 * scale, footer_size=6 * scale)
+        panel_w, panel_h = width * scale, height * scale
+        text = 6 * scale
+        plotter.subplot(0, 0)
+        note = SCENE_NOTES.get(self.name)
+        if note:
+            note = note.format(count=", ".join(str(int(c)) for c in self.viewer_count))
+            longest = max(note.split("\n"), key=len)
+            add_label(plotter.renderer, note, (4, 4), font_size=fit_font_size(plotter.renderer, longest, text,
+                                                                              panel_w - 8),
+                      background=(0.0, 0.0, 0.0), background_opacity=0.7)
+        for px, py in lights_in_view[:1]:
+            for index in range(6):
+                plotter.subplot(index // 3, index % 3)
+                below = py + 5 * scale < panel_h - 2 * text
+                add_label(plotter.renderer, "point light", (px, panel_h - py + (-5 if below else 5) * scale),
+                          font_size=text, color=(0, 0, 0), justify="center", valign="top" if below else "bottom",
+                          background=(1.0, 0.9, 0.0), background_opacity=0.85)
+        if len(self.scene.lights) > 1:  # which shadow is whose
+            plotter.subplot(0, 0)
+            truth = self.masks["raycast"] & self.coverage[None]
+            for index, light in enumerate(self.scene.lights):
+                own = truth[index] & ~np.delete(truth, index, axis=0).any(axis=0)
+                if not own.any():
+                    continue
+                r, c = np.nonzero(own)
+                px, py = to_panel(np.median(c) + 0.5, np.median(r) + 0.5)
+                kind = "point" if isinstance(light, PointLight) else "directional"
+                add_label(plotter.renderer, f"shadow of light {index + 1} ({kind})",
+                          (float(np.clip(px, 0, panel_w)), panel_h - py + (-1) ** index * 3 * text),
+                          font_size=text, justify="center", valign="center", color=(1, 1, 1),
+                          background=(0.1, 0.1, 0.1), background_opacity=0.75)
+        return plotter
 
     def table_rows(self) -> list[dict]:
         """One JSON-ready row per method: scene, method, misclassified shares (percent), seconds."""
