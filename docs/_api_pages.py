@@ -28,6 +28,8 @@ MODULES = (
     ("shadekit.colors.plots", "Figures of the colour models."),
     ("shadekit.compare", "VTK's shading beside shadekit's, with measured differences."),
     ("shadekit.vtkref", "The same scenes drawn by VTK's built-in shading."),
+    ("shadekit.course_shader", "The course's models drawn by VTK's renderer through shader replacements."),
+    ("shadekit.viewer", "``shadekit view``: the browser view where the light moves (trame)."),
     ("shadekit.plots", "Numpy images shown exactly, difference maps, panels."),
     ("shadekit.bench", "Accuracy against time."),
     ("shadekit.accessor", "The ``mesh.shadekit`` accessor on pyvista data sets."),

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import base64
 import copy
+import inspect
 import struct
 import time
 import zlib
@@ -36,19 +37,33 @@ from shadekit._validate import as_choice, as_scalar
 from shadekit.compare import difference_stats
 from shadekit.course_shader import course_mesh, course_shading, interior_pixels
 from shadekit.pipeline import render
+from shadekit.plan import plan as make_plan
 from shadekit.plots.images import signed_difference
 from shadekit.raster import rasterize
-from shadekit.scene import Material, PointLight, Scene, Surface
+from shadekit.scene import Material, PointLight, Scene
 from shadekit.scenes import default_scene, mesh_scene
 from shadekit.shading.fragment import MODELS, shade_fragments
 from shadekit.vtkref import apply_material, scene_plotter, surface_actor, vtk_coverage, vtk_light
 
-__all__ = ["ViewerModel", "ViewerState", "Update", "build_app", "png_data_url", "serve", "DIFFERENCE_SCALE"]
+__all__ = ["AUTO", "ViewerModel", "ViewerState", "Update", "build_app", "png_data_url", "serve", "viewer_models", "DIFFERENCE_SCALE"]
 
 #: Grey levels of full colour in the viewer's difference map.
 DIFFERENCE_SCALE = 16.0
 #: VTK's interpolation that stands for each shadekit model in the built-in panel ("auto": Phong's).
 _VTK_INTERPOLATION = {"flat": "flat", "gouraud": "gouraud", "phong": "phong"}
+#: The budgeted choice of a model per surface (the planner's ``model="auto"``), offered where the planner has it.
+AUTO = "auto"
+
+
+def viewer_models() -> tuple[str, ...]:
+    """The models the viewer offers: flat, Gouraud, Phong, and "auto" where the planner budgets models.
+
+    Examples
+    --------
+    >>> viewer_models()[:3]
+    ('flat', 'gouraud', 'phong')
+    """
+    return MODELS + ((AUTO,) if "model" in inspect.signature(make_plan).parameters else ())
 
 
 def png_data_url(image) -> str:
@@ -90,7 +105,8 @@ class ViewerState:
     Parameters
     ----------
     model : str
-        One of shadekit's models (``shadekit.shading.fragment.MODELS``).
+        One of :func:`viewer_models`: ``"flat"``, ``"gouraud"``, ``"phong"``, or ``"auto"``
+        (each surface the model the planner's accuracy budget chooses) where available.
     azimuth, elevation : float
         Degrees: where the light is, seen from the mesh's centre in the camera's frame
         (azimuth 0, elevation 0: straight toward the eye; azimuth to the right,
@@ -118,7 +134,7 @@ class ViewerState:
     kt: float = 0.0
 
     def __post_init__(self):
-        as_choice(self.model, "model", MODELS)
+        as_choice(self.model, "model", viewer_models())
         for name in ("azimuth", "elevation", "ka", "kd", "ks", "shininess", "kt"):
             value = as_scalar(getattr(self, name), name)
             if name in ("ka", "kd", "ks") and not 0 <= value <= 1:
@@ -238,6 +254,23 @@ class ViewerModel:
         return Scene(surfaces, [self.light(state.azimuth, state.elevation)], self.base.camera,
                      ambient=self.base.ambient, size=self.base.size, background=self.base.background)
 
+    def surface_models(self, state: ViewerState, scene: Scene | None = None) -> tuple[str, ...]:
+        """The model each surface is shaded with: ``state.model``, or the planner's budgeted choice for "auto".
+
+        Parameters
+        ----------
+        state : ViewerState
+        scene : Scene or None
+            ``self.scene(state)`` if the caller has it.
+
+        Returns
+        -------
+        tuple of str, one per surface
+        """
+        if state.model != AUTO:
+            return (state.model,) * len(self.base.surfaces)
+        return tuple(make_plan(self.scene(state) if scene is None else scene, model=AUTO).models)
+
     def _vtk_picture(self, scene: Scene, model: str) -> np.ndarray:
         renderer = self.plotter.renderer
         interpolation = _VTK_INTERPOLATION.get(model, "phong")
@@ -278,7 +311,9 @@ class ViewerModel:
         start = time.perf_counter()
         scene = self.scene(state)
         reshaded = not any(surface.material.transparent for surface in scene.surfaces)
-        frame = shade_fragments(scene, self.fragments, state.model) if reshaded else render(scene, state.model)
+        models = self.surface_models(state, scene)
+        chosen = models if state.model == AUTO else state.model
+        frame = shade_fragments(scene, self.fragments, chosen) if reshaded else render(scene, state.model)
         ours = frame.to_uint8()
         shaded = time.perf_counter()
         theirs = self._vtk_picture(scene, state.model)
@@ -320,7 +355,7 @@ def build_app(viewer: ViewerModel, *, name: str = "shadekit-view"):
     state, ctrl = server.state, server.controller
     defaults = ViewerState()
     width, height = viewer.base.size
-    state.update({"model": defaults.model, "models": list(MODELS), "light_azimuth": defaults.azimuth,
+    state.update({"model": defaults.model, "models": list(viewer_models()), "light_azimuth": defaults.azimuth,
                   "light_elevation": defaults.elevation, "ka": defaults.ka, "kd": defaults.kd, "ks": defaults.ks,
                   "shininess": defaults.shininess, "kt": defaults.kt, "shadekit_image": "", "vtk_image": "",
                   "difference_image": "", "numbers": "", "timing": "", "updates": 0})
@@ -339,7 +374,7 @@ def build_app(viewer: ViewerModel, *, name: str = "shadekit-view"):
     interactor = vtk.vtkRenderWindowInteractor()
     interactor.SetRenderWindow(interactive.render_window)
     interactor.GetInteractorStyle().SetCurrentStyleToTrackballCamera()
-    shaded_model = {"model": None}
+    shaded_models = [None] * len(course_actors)
 
     def current() -> ViewerState:
         return ViewerState(model=state.model, azimuth=float(state.light_azimuth),
@@ -360,12 +395,11 @@ def build_app(viewer: ViewerModel, *, name: str = "shadekit-view"):
         state.timing = (f"shadekit {1e3 * result.seconds['shade']:.1f} ms ({route}), VTK "
                         f"{1e3 * result.seconds['vtk']:.1f} ms, difference {1e3 * result.seconds['difference']:.1f} ms")
         scene = viewer.scene(chosen)
-        course_model = chosen.model if chosen.model in ("flat", "gouraud", "phong") else "phong"
-        for index, actor in enumerate(course_actors):
-            if shaded_model["model"] != course_model:
+        for index, (actor, course_model) in enumerate(zip(course_actors, viewer.surface_models(chosen, scene))):
+            if shaded_models[index] != course_model:  # flat draws an exploded mesh
                 actor.GetMapper().SetInputData(course_mesh(scene.surfaces[index], course_model))
+                shaded_models[index] = course_model
             course_shading(actor, scene, course_model, surface=index, renderer=interactive.renderer)
-        shaded_model["model"] = course_model
         ctrl.view_update()
         state.updates += 1
 
@@ -414,8 +448,8 @@ def build_app(viewer: ViewerModel, *, name: str = "shadekit-view"):
                                  mousemove=(ctrl.drag_light, "[$event.offsetX, $event.offsetY, $event.buttons, "
                                                              "$event.target.clientWidth, $event.target.clientHeight]"))
                     with html.Div():
-                        html.Div(f"difference VTK - shadekit (red: VTK brighter, blue: darker; full colour "
-                                 f"{DIFFERENCE_SCALE:g} levels)", classes="text-subtitle-1", style=f"max-width: {width}px")
+                        html.Div(f"VTK - shadekit (red: VTK brighter; full at {DIFFERENCE_SCALE:g} levels)",
+                                 classes="text-subtitle-1", style=f"max-width: {width}px")
                         html.Img(src=("difference_image",), style=picture, id="difference-picture",
                                  alt="difference map")
                 html.Div("{{ numbers }}", id="numbers", classes="mt-2")

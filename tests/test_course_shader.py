@@ -73,7 +73,7 @@ def test_phong_on_the_airplane():
     assert result["max"] <= 1, result
 
 
-@pytest.mark.parametrize("model", ["flat", "phong"])
+@pytest.mark.parametrize("model", ["flat", "gouraud", "phong"])
 def test_kay_transparency(model):
     """kt from |Nz| per fragment, composited by VTK's depth peeling (alpha held in 8 bits: up to 2 levels)."""
     surface = sk.Surface(pv.Sphere(theta_resolution=24, phi_resolution=16),
