@@ -49,7 +49,8 @@ from shadekit.plan import plan as make_plan
 from shadekit.scene import Material, Scene, Surface
 from shadekit.shading import kernels
 
-__all__ = ["MODELS", "agreement", "course_mesh", "course_render", "course_shading", "interior_pixels", "course_shader_code", "CENTROID_ATTRIBUTE", "NORMAL_ATTRIBUTE"]
+__all__ = ["CENTROID_ATTRIBUTE", "MODELS", "NORMAL_ATTRIBUTE", "agreement", "course_mesh", "course_render",
+           "course_shader_code", "course_shading", "interior_pixels"]
 
 #: Shading models the replacements draw.
 MODELS = ("flat", "gouraud", "phong")
@@ -214,11 +215,6 @@ _FS_IMPL = {
   }
 """,
 }
-_FS_KT_NORMAL = {
-    "flat": "skNormalVSOutput",  # the face normal (the same at every corner)
-    "gouraud": "skNormalVSOutput",
-    "phong": "skNormalVSOutput",
-}
 
 
 def _f(x) -> str:
@@ -296,9 +292,10 @@ def course_shader_code(scene: Scene, surface: int = 0, model: str = "phong") -> 
                    + _VS_IMPL[model])
     fragment_dec = ("//VTK::Normal::Dec\nin vec3 skPositionVSOutput;\nin vec3 skNormalVSOutput;\n"
                     + _FS_IN[model] + "\n" + model_glsl)
-    normal = _FS_KT_NORMAL[model]
+    # Kay's normal: skNormalVSOutput is the face normal for flat (the same at every corner) and the
+    # interpolated vertex normal otherwise, renormalised here.
     fragment_impl = (_FS_IMPL[model]
-                     + f"  {{\n    vec3 ktN = {normal};\n    float ktn = length(ktN);\n"
+                     + "  {\n    vec3 ktN = skNormalVSOutput;\n    float ktn = length(ktN);\n"
                        "    ktN = ktn > 0.0 ? ktN * (1.0 / ktn) : vec3(0.0);\n"
                        "    gl_FragData[0] = vec4(skColor, 1.0 - skKt(ktN));\n  }\n")
     return {"vertex_dec": vertex_dec, "vertex_impl": vertex_impl, "fragment_dec": fragment_dec,
@@ -346,6 +343,10 @@ def course_mesh(surface: Surface, model: str = "phong") -> pv.PolyData:
         mesh = pv.PolyData(np.asarray(prepared.points, float), faces=faces)
         mesh.point_data[NORMAL_ATTRIBUTE] = np.asarray(prepared.vertex_normals, float)
     return mesh
+
+
+#: id(actor) -> (renderer, observer tag) of the camera observers course_shading installed.
+_CAMERA_OBSERVERS: dict[int, tuple] = {}
 
 
 def _camera_uniforms(actor: vtk.vtkActor, camera: vtk.vtkCamera) -> None:
@@ -445,12 +446,16 @@ def course_shading(actor: vtk.vtkActor, scene: Scene, model: str = "phong", *, s
     camera.SetFocalPoint(*scene.camera.focal_point)
     camera.SetParallelProjection(scene.camera.parallel)
     _camera_uniforms(actor, camera)
+    if renderer is not None and not isinstance(renderer, vtk.vtkRenderer):
+        raise TypeError(f"renderer must be a vtkRenderer or None, got {type(renderer).__name__}")
+    earlier = _CAMERA_OBSERVERS.pop(id(actor), None)  # shading the actor again: one observer, not two
+    if earlier is not None:
+        earlier[0].RemoveObserver(earlier[1])
     if renderer is not None:
-        if not isinstance(renderer, vtk.vtkRenderer):
-            raise TypeError(f"renderer must be a vtkRenderer or None, got {type(renderer).__name__}")
         # Before each render of the renderer: the eye of its camera, as it is now.
-        renderer.AddObserver(vtk.vtkCommand.StartEvent, lambda caller, event: _camera_uniforms(
+        tag = renderer.AddObserver(vtk.vtkCommand.StartEvent, lambda caller, event: _camera_uniforms(
             actor, caller.GetActiveCamera()))
+        _CAMERA_OBSERVERS[id(actor)] = (renderer, tag)
     return actor
 
 

@@ -45,7 +45,8 @@ from shadekit.scenes import default_scene, mesh_scene
 from shadekit.shading.fragment import MODELS, shade_fragments
 from shadekit.vtkref import apply_material, scene_plotter, surface_actor, vtk_coverage, vtk_light
 
-__all__ = ["AUTO", "ViewerModel", "ViewerState", "Update", "build_app", "png_data_url", "serve", "viewer_models", "DIFFERENCE_SCALE"]
+__all__ = ["AUTO", "DIFFERENCE_SCALE", "Update", "ViewerModel", "ViewerState", "build_app", "png_data_url", "serve",
+           "viewer_models"]
 
 #: Grey levels of full colour in the viewer's difference map.
 DIFFERENCE_SCALE = 16.0
@@ -395,6 +396,8 @@ def build_app(viewer: ViewerModel, *, name: str = "shadekit-view"):
         state.timing = (f"shadekit {1e3 * result.seconds['shade']:.1f} ms ({route}), VTK "
                         f"{1e3 * result.seconds['vtk']:.1f} ms, difference {1e3 * result.seconds['difference']:.1f} ms")
         scene = viewer.scene(chosen)
+        if any(surface.material.transparent for surface in scene.surfaces):
+            interactive.enable_depth_peeling(4, 0.0)
         for index, (actor, course_model) in enumerate(zip(course_actors, viewer.surface_models(chosen, scene))):
             if shaded_models[index] != course_model:  # flat draws an exploded mesh
                 actor.GetMapper().SetInputData(course_mesh(scene.surfaces[index], course_model))
