@@ -20,9 +20,9 @@ import sys
 from pathlib import Path
 
 import pytest
+from _browser import launched
 
 ROOT = Path(__file__).resolve().parents[1]
-CHROMIUM = os.environ.get("SHADEKIT_CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
 GALLERY_PAGE = "gallery/01_shading/plot_mach_bands.html"
 
 
@@ -45,20 +45,7 @@ def site(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="module")
 def browser():
-    if not Path(CHROMIUM).is_file():
-        pytest.skip(f"no Chromium at {CHROMIUM}: install Debian's package (apt-get install -y chromium) "
-                    "or set SHADEKIT_CHROMIUM; .ci/run installs it")
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as playwright:
-        browser = playwright.chromium.launch(
-            executable_path=CHROMIUM,
-            args=["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                  "--disable-dev-shm-usage", "--no-first-run"])
-        try:
-            yield browser
-        finally:
-            browser.close()
+    yield from launched()
 
 
 def open_page(browser, path: Path):

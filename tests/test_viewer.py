@@ -10,21 +10,19 @@ Without Chromium (``.ci/run`` installs it with apt-get) the browser test skips.
 from __future__ import annotations
 
 import os
-import shutil
 import signal
 import socket
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
+from _browser import WEBGL, launched
 
 from shadekit import rasterize, render
 from shadekit.viewer import ViewerModel, ViewerState
 
-CHROMIUM = os.environ.get("SHADEKIT_CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
 SIZE = (240, 180)
 START_TIMEOUT = 90.0
 STOP_TIMEOUT = 20.0
@@ -70,20 +68,7 @@ def server(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def browser():
-    if not Path(CHROMIUM).is_file():
-        pytest.skip(f"no Chromium at {CHROMIUM}: install Debian's package (apt-get install -y chromium) "
-                    "or set SHADEKIT_CHROMIUM; .ci/run installs it")
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as playwright:
-        browser = playwright.chromium.launch(
-            executable_path=CHROMIUM,
-            args=["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                  "--enable-unsafe-swiftshader", "--disable-dev-shm-usage", "--no-first-run"])
-        try:
-            yield browser
-        finally:
-            browser.close()
+    yield from launched(WEBGL)
 
 
 def shown(page, selector: str) -> dict:
