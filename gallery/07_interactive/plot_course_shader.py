@@ -82,8 +82,7 @@ def signed(first, second, where):
 # The figure
 # ----------
 figure, axes = plt.subplots(len(rows), 5, figsize=(15, 3.2 * len(rows)), layout="constrained")
-cmap = plt.get_cmap("RdBu_r").copy()
-cmap.set_bad((0.25, 0.25, 0.25))
+cmap = plt.get_cmap("RdBu_r").with_extremes(bad=(0.25, 0.25, 0.25))  # grey: not an interior pixel
 for row, (title, builtin, course, ours, where, stats, builtin_stats) in zip(axes, rows):
     for ax, image, label in zip(row[:3], (builtin, course, ours),
                                 ("VTK built-in", "VTK + course shader", "shadekit render")):
