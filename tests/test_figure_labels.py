@@ -7,24 +7,7 @@ import numpy as np
 import pytest
 import pyvista as pv
 
-from shadekit.plots.labels import add_label, label_collisions, text_boxes
-
-
-def matplotlib_text_boxes(figure):
-    """(text, box, frame) of every visible, non-empty text of a drawn matplotlib figure, in pixels."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    canvas = figure.canvas if isinstance(figure.canvas, FigureCanvasAgg) else FigureCanvasAgg(figure)
-    canvas.draw()
-    renderer = canvas.get_renderer()
-    frame = (0.0, 0.0, figure.bbox.width, figure.bbox.height)
-    boxes = []
-    for text in figure.findobj(lambda artist: hasattr(artist, "get_window_extent") and hasattr(artist, "get_text")):
-        if not text.get_visible() or not text.get_text().strip() or text.axes is not None and not text.axes.get_visible():
-            continue
-        extent = text.get_window_extent(renderer)
-        boxes.append((text.get_text(), (extent.x0, extent.y0, extent.x1, extent.y1), frame))
-    return boxes
+from shadekit.plots.labels import add_label, figure_text_boxes, label_collisions, text_boxes
 
 
 @pytest.fixture(scope="module")
@@ -64,6 +47,74 @@ def test_hexcone_figure_labels_do_not_overlap(window_size):
         plotter.close()
 
 
+def test_shadow_volume_figure_labels_do_not_overlap():
+    from shadekit.shadows.figures import shadow_volume_figure
+    from shadekit.shadows.scenes import caster_over_plane
+
+    scene = caster_over_plane(gap=1.0, size=(320, 240), camera_position=(7.0, -9.5, 4.0), light="point",
+                              light_position=(-2.4, -1.2, 4.8))
+    plotter = shadow_volume_figure(scene, name="sphere")
+    try:
+        boxes = text_boxes(plotter)
+        texts = [text for text, _, _ in boxes]
+        assert any(text.startswith("Shadow volume of the sphere") for text in texts)
+        assert "point light" in texts and any("facing away" in text for text in texts)
+        assert label_collisions(boxes) == []
+    finally:
+        plotter.close()
+
+
+def _synthetic(cls, **values):
+    """A run record with every field filled (the given ones as given): figures without running a sweep."""
+    from dataclasses import fields
+
+    filler = {"int": 1, "float": 0.1, "str": "x", "tuple[float, ...]": (0.1,)}
+    return cls(**{f.name: values.get(f.name, filler.get(f.type, 0)) for f in fields(cls)})
+
+
+def _noisy_times(level, model_index):
+    """Median and repeats that step back in time between levels, as on a loaded machine."""
+    median = 0.02 * (1.6 ** level) * (1 + 0.3 * model_index) * (0.7 if level == 2 else 1.0)
+    return median, (0.6 * median, median, 1.9 * median)
+
+
+def test_sweep_figures_label_every_curve_without_overlap():
+    """Accuracy and transparency cost figures: triangle counts on every curve, no two texts colliding."""
+    from shadekit.bench.accuracy import AccuracyRun, AccuracySweep, plot_accuracy
+    from shadekit.bench.transparency import METHODS, TransparencyRun, TransparencySweep, plot_transparency
+
+    triangles = (120, 528, 2208, 9024, 36480, 146688, 588288)
+    runs = []
+    for level, n in enumerate(triangles):
+        for index, model in enumerate(("flat", "gouraud", "phong")):
+            median, repeats = _noisy_times(level, index)
+            runs.append(_synthetic(AccuracyRun, model=model, n_lat=6 * 2 ** level, triangles=n,
+                                   rms=20 / 255 / (index + 1) / 2 ** level, delta_e_over_1=0.5 / 2 ** level,
+                                   time_s=median, time_min_s=min(repeats), times_s=repeats))
+    accuracy = plot_accuracy(AccuracySweep(runs=tuple(runs), size=(640, 480), repeats=3))
+    runs = []
+    for level, n in enumerate((96, 448, 1920, 7936, 32256, 130048)):
+        for index, method in enumerate(METHODS):
+            median, repeats = _noisy_times(level, index)
+            runs.append(_synthetic(TransparencyRun, scene="glass_sphere", method=method, level=8 * 2 ** level,
+                                   triangles=n, rms_levels=30 / (index + 1) / 2 ** level,
+                                   delta_e_over_1=0.5 / 2 ** level, time_s=median, time_min_s=min(repeats),
+                                   times_s=repeats))
+    for level, n in enumerate((4, 8, 16, 32, 64, 128)):
+        for index, method in enumerate(("painter", "ordered")):
+            median, repeats = _noisy_times(level, index)
+            runs.append(_synthetic(TransparencyRun, scene="crossing_planes", method=method, level=2 ** level,
+                                   triangles=n, rms_levels=4.0 / (level + 1) if method == "painter" else 0.0,
+                                   time_s=median, time_min_s=min(repeats), times_s=repeats))
+    transparency = plot_transparency(TransparencySweep(runs=tuple(runs), size=(400, 400), repeats=3))
+    for figure in (accuracy, transparency):
+        boxes = figure_text_boxes(figure, draw=False)  # the layout the figure placed its labels on
+        assert label_collisions(boxes) == []
+        colours = {str(text.get_color()) for text in figure.axes[0].texts}
+        assert len(colours) >= 3  # triangle counts on three curves at least, each in its curve's colour
+        assert figure.legends and all(axes.get_legend() is None for axes in figure.axes)  # no legend over a curve
+
+
 def test_the_check_fails_on_an_overlapping_layout():
     """The measure can fail: two labels drawn on top of each other, and one past the frame."""
     plotter = pv.Plotter(off_screen=True, window_size=(200, 100))
@@ -85,6 +136,6 @@ def test_matplotlib_boxes_catch_an_overlap():
     axes = figure.add_subplot()
     axes.text(0.5, 0.5, "first label")
     axes.text(0.52, 0.5, "second label")
-    problems = label_collisions(matplotlib_text_boxes(figure))
+    problems = label_collisions(figure_text_boxes(figure))
     assert "'first label' overlaps 'second label'" in problems
     assert np.isfinite(figure.bbox.width)

@@ -10,6 +10,14 @@ fields shown with VTK's lighting off. Two things to see:
 - shadekit's true Gouraud loses the highlight on the plane (it falls inside a large
   facet, far from any vertex), while VTK's "Gouraud" keeps it: VTK lights every
   fragment, so its "Gouraud" is pixel-for-pixel its Phong.
+
+**How to read this figure.** Top row: VTK's three settings; middle row: shadekit's
+three models of the same scene; bottom row: shadekit minus VTK per pixel, red where
+shadekit is brighter, blue where it is darker, black where they agree, on the colour
+bar below (signed grey levels of 255; full colour at 16 levels and beyond). The flat
+map shows the course's centroid rule against VTK's per-fragment lighting; the Gouraud
+map's blue spot on the plane is the highlight true Gouraud loses; the Phong map is
+black (every interior pixel within one grey level), which the panel says.
 """
 
 # %%

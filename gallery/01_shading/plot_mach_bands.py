@@ -23,6 +23,12 @@ wiggle is on the last facet before the limb, where the interpolated normal turns
 fastest and its slope still changes a little from one facet to the next). The third
 column shows the bands alone (perceived minus intensity); mind its scale, the
 Gouraud bands are some twenty times weaker than the flat ones.
+
+**How to read this figure.** One row per model. Left: the picture, with the scanline
+in yellow. Middle: the intensity along that scanline (black) and the perceived
+brightness the model predicts (red, dashed); the grey vertical lines are the facet
+edges. Right: perceived minus intensity, on its own scale (given in the title): the
+spikes at the grey lines are the Mach bands.
 """
 
 # %%

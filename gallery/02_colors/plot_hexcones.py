@@ -16,6 +16,14 @@ two paths between the same orange and blue: the straight RGB interpolation
 (white), which cuts through the inside near the greys, and the HSV / HLS
 interpolation (black), which turns round the axis on the shorter arc.
 The second figure cuts the solids at fixed V and L.
+
+**How to read these figures.** In the solids, follow the labelled corners round the
+rim for hue (0 red to 300 magenta), the grey axis from black to white for V or L, the
+labelled rings for levels, and the grey chords for complements (each passes through
+the axis to the opposite hue). The white tube is the RGB path from orange to blue,
+which passes near the grey axis (a dull middle); the black tube is the HSV or HLS path,
+which stays on the outside and goes round by the shorter arc. In the slices, each
+hexagon is one level: grey in the centre, full saturation on its rim.
 """
 
 # %%

@@ -8,6 +8,11 @@ dark yellow, HSV (60, 1, 0.5); halfway in HSV they give HSV (60, 1, 1), the
 full yellow (1, 1, 0).  RGB, CMY and YIQ are affine images of one another,
 so they give the same blend; HSV and HLS go round the hue circle (on the
 shorter arc), and a grey endpoint (no hue) borrows the other's hue.
+
+**How to read this figure.** One column per pair of colours, one strip per model,
+from t = 0 (left) to t = 1 (right); the black line marks t = 0.5 and its RGB value is
+printed beside it. The RGB, CMY and YIQ strips are identical; the HSV and HLS strips
+keep the colours saturated and pass through other hues on the way.
 """
 
 # %%

@@ -8,6 +8,11 @@ cyan (green + blue) and magenta (red + blue) on the far corners, white
 opposite black, and the greys on the diagonal between them.  The CMY model
 of inks on white paper is the same cube read from the white corner:
 ``[C, M, Y] = [1, 1, 1] - [R, G, B]`` (cyan = white - red, ...).
+
+**How to read this figure.** Each cube is drawn in its own colours, with its corners
+named and their coordinates given; the arrows are its axes (R, G, B on the left; C, M,
+Y on the right) and the grey line is the grey diagonal from black to white. The two
+cubes are the same solid: the corner (1, 0, 0) is red in RGB and cyan in CMY.
 """
 
 # %%

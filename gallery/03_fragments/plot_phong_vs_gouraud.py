@@ -9,6 +9,12 @@ fragment). VTK's OpenGL backend only does the last one, for both its "Gouraud" a
 "Phong" settings, so shadekit's Phong is compared with VTK's Phong pixel for pixel.
 
 The plane's highlight falls inside one large facet: Gouraud loses it, Phong keeps it.
+
+**How to read this figure.** Top row: shadekit's flat, Gouraud and Phong pictures of
+the same fragments. Bottom row: VTK's Phong, then shadekit's Phong minus VTK's (signed
+grey levels: white means equal, and almost every pixel is), then how much brighter
+Phong is than Gouraud: the bright spot on the plane is the highlight Gouraud cannot
+show, because no vertex of that large facet sees it.
 """
 
 # %%
@@ -56,7 +62,11 @@ gouraud_loss = frames["phong"].rgb - frames["gouraud"].rgb
 # %%
 # The figure
 # ----------
-fig, axes = plt.subplots(2, 3, figsize=(13, 7.2), constrained_layout=True)
+# Every panel the same size, in a fixed grid; the two maps' colour bars sit in the
+# gutters beside them, so they take no width from the pictures (the rows line up).
+fig = plt.figure(figsize=(13, 7.6))
+left, bottom, width, height = (0.01, 0.335, 0.66), (0.52, 0.045), 0.28, 0.385
+axes = np.array([[fig.add_axes((x, y, width, height)) for x in left] for y in bottom])
 panels = [
     (frames["flat"].to_uint8(), "shadekit flat (per face, Mach bands)"),
     (frames["gouraud"].to_uint8(), "shadekit Gouraud (colours interpolated)"),
@@ -69,12 +79,14 @@ for ax, (image, title) in zip(axes.ravel()[:4], panels):
 ax = axes[1, 1]
 shown = ax.imshow(np.where(covered, largest * np.sign(difference.sum(axis=-1)), np.nan), cmap="RdBu_r", vmin=-2, vmax=2)
 ax.set_title(f"shadekit Phong − VTK Phong (grey levels)\n{within_1:.3%} of interior pixels within 1", fontsize=10)
-fig.colorbar(shown, ax=ax, shrink=0.8)
+fig.colorbar(shown, cax=fig.add_axes((left[1] + width + 0.004, bottom[1] + 0.05, 0.008, height - 0.1)),
+             label="signed grey levels").ax.tick_params(labelsize=8)
 ax = axes[1, 2]
 loss = np.where(covered, 255 * gouraud_loss.max(axis=-1), np.nan)
 shown = ax.imshow(loss, cmap="magma", vmin=0)
 ax.set_title("Phong − Gouraud (grey levels): the highlight\nGouraud loses inside the plane's facet", fontsize=10)
-fig.colorbar(shown, ax=ax, shrink=0.8)
+fig.colorbar(shown, cax=fig.add_axes((left[2] + width + 0.004, bottom[1] + 0.05, 0.008, height - 0.1)),
+             label="grey levels").ax.tick_params(labelsize=8)
 for ax in axes[1, 1:]:
     ax.set_facecolor("black")  # uncovered pixels
 for ax in axes.ravel():

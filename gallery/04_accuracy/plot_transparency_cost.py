@@ -12,9 +12,19 @@ is also compared with the refracted picture: what ignoring refraction costs. Two
 transparent planes that cut through each other show where the painter's order fails
 and ordered compositing stays exact.
 
-This is a reduced sweep (small image, four levels, one timed repeat) so that the
-script runs in seconds; ``shadekit.bench.transparency.run_transparency_sweep(out_dir)``
-runs the full one (see ``docs/accuracy.md``).
+This is a reduced sweep (160 x 160 pixels, four levels, three timed repeats after an
+untimed first call) so that the script runs in seconds;
+``shadekit.bench.transparency.run_transparency_sweep(out_dir)`` runs the full one (see
+``docs/accuracy.md``).
+
+**How to read the figures.** The error maps: top, each method's picture at 448
+triangles; below, its error against the exact picture it should match (largest
+channel, grey levels, log colour scale; black: not compared). The sweep: RMS error and
+visibly wrong pixels against the median time, one curve per method, every point
+labelled with its triangle count and a horizontal bar from the fastest to the slowest
+repeat (times on a shared machine are noisy: read them within the bars); the error
+against the triangle count beside first- and second-order slopes; and the crossing
+planes, where only the painter's order errs. The legend is under the panels.
 """
 
 # %%
@@ -43,7 +53,8 @@ out_dir = Path(os.environ.get("SHADEKIT_GALLERY_OUT", "gallery_output"))
 out_dir.mkdir(parents=True, exist_ok=True)
 
 size = (160, 160)
-sweep = run_transparency_sweep(out_dir, levels=(8, 16, 32, 64), plane_levels=(1, 4, 16), size=size, repeats=1,
+REPEATS = 3  # timed repeats per level and method, after one untimed first call
+sweep = run_transparency_sweep(out_dir, levels=(8, 16, 32, 64), plane_levels=(1, 4, 16), size=size, repeats=REPEATS,
                                progress=False)
 print(sweep.table())
 

@@ -43,6 +43,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pyvista  # noqa: E402
 
+from shadekit.colors import srgb_encode  # noqa: E402
 from shadekit.pipeline import render  # noqa: E402
 from shadekit.transparency import render_transparent  # noqa: E402
 from shadekit.transparency.refraction import trace_refraction  # noqa: E402
@@ -196,8 +197,7 @@ def front_plane_image(front):
 
 def display(image):
     """uint8 linear RGB -> sRGB-encoded for the screen (brighter darks; display only)."""
-    linear = image / 255.0
-    return np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * linear ** (1 / 2.4) - 0.055)
+    return srgb_encode(image / 255.0)
 
 
 fig, axes = plt.subplots(2, 4, figsize=(15, 7.6), constrained_layout=True)

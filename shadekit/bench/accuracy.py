@@ -170,6 +170,28 @@ class Ellipsoid:
         near, far = np.minimum(t1, t2), np.maximum(t1, t2)
         return np.where(hit, near, np.nan), np.where(hit, far, np.nan)
 
+    def first_visible(self, origins, directions, depth0, slope, near: float, far: float) -> np.ndarray:
+        """Ray parameter of the first hit in front of the eye and inside the clipping range, NaN if none.
+
+        Parameters
+        ----------
+        origins, directions : array_like, shape (..., 3)
+            As for :meth:`roots`.
+        depth0, slope : array_like, shape (...)
+            Depth along the view direction is ``depth0 + t * slope``.
+        near, far : float
+            The clipping range (depths).
+
+        Returns
+        -------
+        numpy.ndarray, shape (...)
+        """
+        t_near, t_far = self.roots(origins, directions)
+        # A root is seen if in front of the eye and inside the clipping range (NaN compares False).
+        near_visible, far_visible = ((t >= 0) & (depth0 + t * slope >= near) & (depth0 + t * slope <= far)
+                                     for t in (t_near, t_far))
+        return np.where(near_visible, t_near, np.where(far_visible, t_far, np.nan))
+
     def intersect(self, origins, directions) -> np.ndarray:
         """Ray parameter ``t >= 0`` of the first hit, NaN where the ray misses (see :meth:`roots`).
 
@@ -376,6 +398,8 @@ def reference_render(scene: Scene, ellipsoid: Ellipsoid = Ellipsoid()) -> Refere
     scene : Scene
         Camera, size, lights, ambient, background and ``surfaces[0].material``.
     ellipsoid : Ellipsoid
+        Or any analytic surface with the same ``first_visible`` and ``normals``
+        (e.g. :class:`shadekit.bench.budget.Torus`).
 
     Returns
     -------
@@ -389,8 +413,9 @@ def reference_render(scene: Scene, ellipsoid: Ellipsoid = Ellipsoid()) -> Refere
     """
     if not isinstance(scene, Scene):
         raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
-    if not isinstance(ellipsoid, Ellipsoid):
-        raise TypeError(f"ellipsoid must be an Ellipsoid, got {type(ellipsoid).__name__}")
+    if not (callable(getattr(ellipsoid, "first_visible", None)) and callable(getattr(ellipsoid, "normals", None))):
+        raise TypeError(f"ellipsoid must be an Ellipsoid (or an analytic surface with first_visible and normals), "
+                        f"got {type(ellipsoid).__name__}")
     width, height = scene.size
     camera = scene.camera
     near, far = scene.clipping_range()
@@ -399,12 +424,8 @@ def reference_render(scene: Scene, ellipsoid: Ellipsoid = Ellipsoid()) -> Refere
     # Depth along the view direction is affine in t: depth(t) = depth0 + t * slope.
     depth0 = (origins - np.asarray(camera.position)) @ view_direction
     slope = directions @ view_direction
-    t_near, t_far = ellipsoid.roots(origins, directions)
-    # A root is seen if in front of the eye and inside the clipping range (NaN compares False).
-    near_visible, far_visible = ((t >= 0) & (depth0 + t * slope >= near) & (depth0 + t * slope <= far)
-                                 for t in (t_near, t_far))
-    t = np.where(near_visible, t_near, np.where(far_visible, t_far, np.nan))
-    coverage = near_visible | far_visible
+    t = ellipsoid.first_visible(origins, directions, depth0, slope, near, far)
+    coverage = np.isfinite(t)
     points = np.full((height, width, 3), np.nan)
     normals = np.full((height, width, 3), np.nan)
     hit_points = origins[coverage] + t[coverage][:, None] * directions[coverage]
@@ -866,8 +887,10 @@ def plot_accuracy(sweep: AccuracySweep, path=None, *, dpi: int = 100):
     Returns
     -------
     matplotlib.figure.Figure
-        Three panels: RMS RGB error against median render time (log-log; each
-        point labelled with its triangle count); the share of pixels with
+        Three panels: RMS RGB error against median render time (log-log; the
+        points of every curve labelled with their triangle counts where the
+        labels do not collide; horizontal bars from the fastest to the slowest
+        timed repeat); the share of pixels with
         ΔE00 > 1 against time (log time; the share on a symmetric log scale,
         linear below 0.01 %, so that 0 shows); RMS against triangle count (log-log)
         with the slopes of first- and second-order convergence (error ∝ h and
@@ -884,23 +907,30 @@ def plot_accuracy(sweep: AccuracySweep, path=None, *, dpi: int = 100):
 
     if not isinstance(sweep, AccuracySweep):
         raise TypeError(f"sweep must be an AccuracySweep, got {type(sweep).__name__}")
-    figure = Figure(figsize=(14, 4.6), dpi=dpi, layout="constrained")
+    from shadekit.plots.labels import agg_renderer, annotate_points  # noqa: PLC0415
+
+    figure = Figure(figsize=(14, 5.2), dpi=dpi, layout="constrained")
     by_time, share, by_size = figure.subplots(1, 3)
+    by_time.set(xscale="log", yscale="log")
+    share.set_xscale("log")
     models = [m for m in MODELS if sweep.of(m)]
+    labelled = []
     for model in models:
         runs = sweep.of(model)
         colour, marker = MODEL_STYLE[model]
         times = np.array([r.time_s for r in runs]) * 1000
+        # The spread of the timed repeats (fastest to slowest) as horizontal bars round the median.
+        spread = np.array([[r.time_s - min(r.times_s or (r.time_s,)), max(r.times_s or (r.time_s,)) - r.time_s]
+                           for r in runs]).T * 1000
         rms = np.array([r.rms for r in runs]) * 255
         triangles = np.array([r.triangles for r in runs])
         label = {"flat": "flat", "gouraud": "Gouraud", "phong": "Phong"}[model]
-        by_time.loglog(times, rms, marker=marker, color=colour, label=label)
-        share.semilogx(times, [100 * r.delta_e_over_1 for r in runs], marker=marker, color=colour, label=label)
+        by_time.errorbar(times, rms, xerr=spread, marker=marker, color=colour, label=label, capsize=2, lw=1.4,
+                         elinewidth=0.8)
+        share.errorbar(times, [100 * r.delta_e_over_1 for r in runs], xerr=spread, marker=marker, color=colour,
+                       label=label, capsize=2, lw=1.4, elinewidth=0.8)
         by_size.loglog(triangles, rms, marker=marker, color=colour, label=label)
-        if model == models[-1]:
-            for t, e, n in zip(times, rms, triangles):
-                by_time.annotate(f"{n:,}", (t, e), textcoords="offset points", xytext=(4, -11), fontsize=7,
-                                 color="0.35")
+        labelled.append((times, rms, triangles, colour))
     all_triangles = np.array(sorted({r.triangles for r in sweep.runs}), dtype=float)
     if len(all_triangles) > 1:
         anchor = max(r.rms for r in sweep.runs if r.triangles == all_triangles[0]) * 255
@@ -920,7 +950,11 @@ def plot_accuracy(sweep: AccuracySweep, path=None, *, dpi: int = 100):
         axes.xaxis.set_minor_formatter(NullFormatter())
     for axes in (by_time, share, by_size):
         axes.grid(True, which="both", alpha=0.3)
-        axes.legend(fontsize=8)
+    # One legend for the three panels, below them: no legend over a curve.
+    handles, names = by_size.get_legend_handles_labels()
+    figure.legend(handles, names, loc="outside lower center", ncols=len(names), fontsize=9,
+                  title="horizontal bars: fastest to slowest of the timed repeats; labels: triangles",
+                  title_fontsize=9)
     # Shares reach exactly 0 at fine levels: a symmetric log scale, linear below 0.01 %, shows them.
     share.set_yscale("symlog", linthresh=0.01, linscale=0.5)
     share.set_ylim(bottom=0, top=100)
@@ -931,6 +965,13 @@ def plot_accuracy(sweep: AccuracySweep, path=None, *, dpi: int = 100):
     figure.suptitle(f"Ellipsoid, semi-axes {semi_axes}, {width}x{height} px, "
                     f"exact per-pixel reference; time = median of {sweep.repeats} renders (first call excluded); "
                     "silhouette pixels excluded", fontsize=10)
+    # Every curve's points labelled with their triangle counts, where no label overlaps another or a marker.
+    renderer = agg_renderer(figure)
+    markers = np.vstack([by_time.transData.transform(np.c_[t, e]) for t, e, _, _ in labelled])
+    taken = []
+    for times, rms, triangles, colour in labelled:
+        annotate_points(by_time, times, rms, [f"{n:,}" for n in triangles], renderer=renderer, taken=taken,
+                        obstacles=markers, color=colour)
     if path is not None:
         figure.savefig(path, dpi=dpi)
     return figure

@@ -668,12 +668,14 @@ def plot_transparency(sweep: TransparencySweep, path=None, *, dpi: int = 80):
     -------
     matplotlib.figure.Figure
         Four panels: glass sphere RMS error (grey levels) against median time
-        (log-log, the tracer's points labelled with triangle counts); the share of
+        (log-log, every curve's points labelled with triangle counts where the
+        labels do not collide, horizontal bars from the fastest to the slowest timed
+        repeat); the share of
         its pixels with ΔE00 > 1 against time (log time, symmetric log share, so that
         0 shows); its RMS error against the sphere's triangle count (log-log); the
-        crossing planes' RMS error against time, ordered and painter's, the
-        painter's points labelled with triangle counts (errors below 1e-3 grey levels, i.e. exact up
-        to float32 rounding, drawn at 1e-3).
+        crossing planes' RMS error against time, ordered and painter's, labelled
+        the same way (errors below 1e-3 grey levels, i.e. exact up to float32
+        rounding, drawn at 1e-3). One legend under the panels.
 
     Examples
     --------
@@ -687,8 +689,20 @@ def plot_transparency(sweep: TransparencySweep, path=None, *, dpi: int = 80):
 
     if not isinstance(sweep, TransparencySweep):
         raise TypeError(f"sweep must be a TransparencySweep, got {type(sweep).__name__}")
-    figure = Figure(figsize=(13, 9.2), dpi=dpi, layout="constrained")
+    from shadekit.plots.labels import agg_renderer, annotate_points  # noqa: PLC0415
+
+    figure = Figure(figsize=(13, 10), dpi=dpi, layout="constrained")
     (rms_axes, share_axes), (size_axes, planes_axes) = figure.subplots(2, 2)
+    rms_axes.set(xscale="log", yscale="log")
+    planes_axes.set(xscale="log", yscale="log")
+    share_axes.set_xscale("log")
+
+    def spread(runs):  # fastest to slowest timed repeat, round the median, ms
+        return np.array([[r.time_s - min(r.times_s or (r.time_s,)), max(r.times_s or (r.time_s,)) - r.time_s]
+                         for r in runs]).T * 1000
+
+    bars = dict(capsize=2, elinewidth=0.8)
+    labelled = {"rms": [], "planes": []}
     for method in METHODS:
         runs = sweep.of(method)
         if not runs:
@@ -698,14 +712,12 @@ def plot_transparency(sweep: TransparencySweep, path=None, *, dpi: int = 80):
         rms = np.maximum([r.rms_levels for r in runs], _FLOOR)
         triangles = [r.triangles for r in runs]
         face = "white" if style == "--" else colour
-        rms_axes.loglog(times, rms, marker=marker, ls=style, color=colour, mfc=face, label=label)
-        share_axes.semilogx(times, [100 * r.delta_e_over_1 for r in runs], marker=marker, ls=style, color=colour,
-                            mfc=face, label=label)
+        rms_axes.errorbar(times, rms, xerr=spread(runs), marker=marker, ls=style, color=colour, mfc=face, label=label,
+                          **bars)
+        share_axes.errorbar(times, [100 * r.delta_e_over_1 for r in runs], xerr=spread(runs), marker=marker, ls=style,
+                            color=colour, mfc=face, label=label, **bars)
         size_axes.loglog(triangles, rms, marker=marker, ls=style, color=colour, mfc=face, label=label)
-        if method == "traced":
-            for t, e, n in zip(times, rms, triangles):
-                rms_axes.annotate(f"{n:,}", (t, e), textcoords="offset points", xytext=(5, 3), fontsize=8,
-                                  color="0.3")
+        labelled["rms"].append((times, rms, triangles, colour))
     for method in ("painter", "ordered"):
         runs = sweep.of(method, "crossing_planes")
         if not runs:
@@ -713,12 +725,10 @@ def plot_transparency(sweep: TransparencySweep, path=None, *, dpi: int = 80):
         colour, marker, _, _ = METHOD_STYLE[method]
         times = np.array([r.time_s for r in runs]) * 1000
         rms = np.maximum([r.rms_levels for r in runs], _FLOOR)
-        label = {"ordered": "ordered (depth) compositing", "painter": "painter's order"}[method]
-        planes_axes.loglog(times, rms, marker=marker, color=colour, label=label)
-        if method == "painter":  # the ordered error is the same at every level: its labels would pile up
-            for t, e, r in zip(times, rms, runs):
-                planes_axes.annotate(f"{r.triangles}", (t, e), textcoords="offset points", xytext=(4, 5), fontsize=8,
-                                     color=colour)
+        label = {"ordered": "crossing planes: ordered (depth) compositing",
+                 "painter": "crossing planes: painter's order"}[method]
+        planes_axes.errorbar(times, rms, xerr=spread(runs), marker=marker, color=colour, label=label, **bars)
+        labelled["planes"].append((times, rms, [r.triangles for r in runs], colour))
     triangles = np.array(sorted({r.triangles for r in sweep.runs if r.scene == "glass_sphere"}), dtype=float)
     if len(triangles) > 1:
         for order, style, method in ((1, ":", "traced"), (2, "-.", "ordered")):
@@ -734,7 +744,7 @@ def plot_transparency(sweep: TransparencySweep, path=None, *, dpi: int = 80):
     size_axes.set(xlabel="sphere triangles", ylabel="RMS RGB error (8-bit grey levels)",
                   title="glass sphere: convergence with tessellation")
     planes_axes.set(xlabel="median time (ms)", ylabel="RMS RGB error (8-bit grey levels)",
-                    title="interpenetrating planes (labels: triangles)")
+                    title="interpenetrating planes: RMS error against time")
     share_axes.set_yscale("symlog", linthresh=0.01, linscale=0.5)
     share_axes.set_ylim(bottom=0, top=100)
     share_axes.yaxis.set_major_locator(FixedLocator([0, 0.01, 0.1, 1, 10, 100]))
@@ -746,15 +756,27 @@ def plot_transparency(sweep: TransparencySweep, path=None, *, dpi: int = 80):
         axes.xaxis.set_minor_formatter(NullFormatter())
     for axes in (rms_axes, share_axes, size_axes, planes_axes):
         axes.grid(True, which="both", alpha=0.3)
-    rms_axes.legend(fontsize=8, loc="best")
-    size_axes.legend(fontsize=8, loc="best")
-    planes_axes.legend(fontsize=8, loc="lower right", title_fontsize=8,
-                       title=f"errors < {_FLOOR:g} drawn at {_FLOOR:g}")
+    # One legend below the panels (no legend over a curve): the sphere's methods, slopes, the planes' two.
+    handles, names = size_axes.get_legend_handles_labels()
+    more, more_names = planes_axes.get_legend_handles_labels()
+    figure.legend(handles + more, names + more_names, loc="outside lower center", ncols=3, fontsize=9,
+                  title=f"horizontal bars: fastest to slowest of the timed repeats; labels: triangles; "
+                        f"errors < {_FLOOR:g} grey levels drawn at {_FLOOR:g}", title_fontsize=9)
     width, height = sweep.size
     calls = f"{sweep.repeats} call{'s' if sweep.repeats != 1 else ''}"
     figure.suptitle(f"Transparency: accuracy against time, {width}x{height} px, Phong per fragment; time = median "
                     f"of {calls}, first call (numba compile) excluded;\nerrors over the pixels the "
                     "transparent surface covers in both pictures (silhouette pixels excluded)", fontsize=10)
+    # Every curve's points labelled with their triangle counts, where no label overlaps another or a marker.
+    renderer = agg_renderer(figure)
+    for axes, curves in ((rms_axes, labelled["rms"]), (planes_axes, labelled["planes"])):
+        if not curves:
+            continue
+        markers = np.vstack([axes.transData.transform(np.c_[t, e]) for t, e, _, _ in curves])
+        taken = []
+        for times, rms, triangles, colour in curves:
+            annotate_points(axes, times, rms, [f"{n:,}" for n in triangles], renderer=renderer, taken=taken,
+                            obstacles=markers, color=colour)
     if path is not None:
         figure.savefig(path, dpi=dpi)
     return figure

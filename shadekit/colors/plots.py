@@ -248,30 +248,18 @@ def _add_hexcone_scene(plotter, pv, model: str, path_colours, opacity: float):
     return labels, lines
 
 
-def _display(renderer, xyz) -> np.ndarray:
-    """World points -> viewport pixels (x right, y up) with the renderer's current camera."""
-    x0, y0 = (renderer.GetViewport()[i] * renderer.GetRenderWindow().GetSize()[i] for i in (0, 1))
-    out = []
-    for point in np.atleast_2d(np.asarray(xyz, float)):
-        renderer.SetWorldPoint(*point, 1.0)
-        renderer.WorldToDisplay()
-        x, y, _ = renderer.GetDisplayPoint()
-        out.append((x - x0, y - y0))
-    return np.array(out)
-
-
 def _place_hexcone_labels(renderer, labels, lines, *, font_size: int, avoid) -> None:
     """Place the solid's labels on their preferred sides, clear of each other, the tubes and the texts."""
-    from shadekit.plots.labels import place_labels  # noqa: PLC0415
+    from shadekit.plots.labels import place_labels, project  # noqa: PLC0415
 
-    centre = _display(renderer, [(0.0, 0.0, 0.5)])[0]
+    centre = project(renderer, [(0.0, 0.0, 0.5)])[0]
     keep_clear = list(avoid)
     for line in lines:  # small boxes along the tubes: no label on a tube
-        for x, y in _display(renderer, line):
+        for x, y in project(renderer, line):
             keep_clear.append((x - 3, y - 3, x + 3, y + 3))
     placed = []
     for xyz, text, side in labels:
-        anchor = _display(renderer, [xyz])[0]
+        anchor = project(renderer, [xyz])[0]
         if side == "out":
             direction = anchor - centre
             direction = direction / max(np.hypot(*direction), 1e-9)

@@ -78,6 +78,28 @@ def add_label(renderer, text: str, position, *, font_size: int = 12, color=(1.0,
     return actor
 
 
+def project(renderer, xyz) -> np.ndarray:
+    """World points -> viewport pixels (x right, y up) through the renderer's current camera.
+
+    Parameters
+    ----------
+    renderer : pyvista.Renderer
+    xyz : array_like, shape (n, 3)
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 2)
+    """
+    x0, y0, _, _ = _viewport_pixels(renderer)
+    out = []
+    for point in np.atleast_2d(np.asarray(xyz, float)):
+        renderer.SetWorldPoint(*point, 1.0)
+        renderer.WorldToDisplay()
+        x, y, _ = renderer.GetDisplayPoint()
+        out.append((x - x0, y - y0))
+    return np.array(out).reshape(-1, 2)
+
+
 def _box(renderer, actor) -> tuple[float, float, float, float]:
     """The actor's box in window pixels: x0, y0, x1, y1."""
     bbox = [0.0] * 4
@@ -216,10 +238,7 @@ def place_labels(renderer, labels, *, font_size: int = 12, color=(0.0, 0.0, 0.0)
     taken = [tuple(b) for b in avoid]
     actors = []
     for xyz, text, preferred in labels:
-        renderer.SetWorldPoint(*np.asarray(xyz, float), 1.0)
-        renderer.WorldToDisplay()
-        ax, ay, _ = renderer.GetDisplayPoint()
-        ax, ay = ax - x0, ay - y0
+        ax, ay = project(renderer, [xyz])[0]
         w, h = text_size(renderer, text, font_size)
         w, h = w + 4, h + 2  # the background box's padding
         px, py = preferred
@@ -243,3 +262,124 @@ def place_labels(renderer, labels, *, font_size: int = 12, color=(0.0, 0.0, 0.0)
         actors.append(add_label(renderer, text, (cx, cy), font_size=font_size, color=color, justify="center",
                                 valign="center", background=background))
     return actors
+
+
+# ------------------------------------------------------------------ matplotlib
+
+#: Offsets (points) and alignments tried by :func:`annotate_points`, nearest first.
+_MPL_OFFSETS = [(dx * r, dy * r, ha, va) for r in (1.0, 1.8, 2.8)
+                for dx, dy, ha, va in ((5, 3, "left", "bottom"), (5, -3, "left", "top"), (-5, 3, "right", "bottom"),
+                                       (-5, -3, "right", "top"), (0, 6, "center", "bottom"),
+                                       (0, -6, "center", "top"))]
+
+
+def agg_renderer(figure):
+    """The figure laid out and drawn once on an Agg canvas; its renderer (for text boxes)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: PLC0415
+
+    canvas = figure.canvas if isinstance(figure.canvas, FigureCanvasAgg) else FigureCanvasAgg(figure)
+    canvas.draw()
+    return canvas.get_renderer()
+
+
+def annotate_points(axes, xs, ys, texts, *, renderer, taken: list, obstacles=(), color="0.3", fontsize: float = 7):
+    """Label data points of a drawn matplotlib axes where no label overlaps another or a marker.
+
+    Each label goes to the first of a few positions round its point (right above first)
+    whose box stays inside the axes and clear of ``taken`` (boxes already placed, which
+    it extends) and of ``obstacles`` (display points, such as every marker of the axes);
+    a label with no free place is left out.
+
+    Parameters
+    ----------
+    axes : matplotlib.axes.Axes
+        Already laid out (see :func:`agg_renderer`).
+    xs, ys : sequence of float
+        Data coordinates.
+    texts : sequence of str
+    renderer : matplotlib renderer, keyword-only
+    taken : list of matplotlib.transforms.Bbox, keyword-only
+        Shared by every call on the same axes.
+    obstacles : array_like, shape (n, 2), keyword-only
+        Display points to keep clear (3 pixels round each).
+    color, fontsize : keyword-only
+
+    Returns
+    -------
+    int
+        How many labels were left out.
+    """
+    obstacles = np.asarray(obstacles, float).reshape(-1, 2)
+    frame = axes.get_window_extent(renderer)
+    skipped = 0
+    for x, y, text in zip(xs, ys, texts):
+        placed = False
+        for dx, dy, ha, va in _MPL_OFFSETS:
+            note = axes.annotate(text, (x, y), xytext=(dx, dy), textcoords="offset points", ha=ha, va=va,
+                                 fontsize=fontsize, color=color, annotation_clip=False)
+            note.set_in_layout(False)
+            box = note.get_window_extent(renderer).padded(1)
+            inside = frame.x0 <= box.x0 and box.x1 <= frame.x1 and frame.y0 <= box.y0 and box.y1 <= frame.y1
+            clear = not any(box.overlaps(other) for other in taken) and not np.any(
+                (obstacles[:, 0] > box.x0 - 3) & (obstacles[:, 0] < box.x1 + 3)
+                & (obstacles[:, 1] > box.y0 - 3) & (obstacles[:, 1] < box.y1 + 3))
+            if inside and clear:
+                taken.append(box)
+                placed = True
+                break
+            note.remove()
+        skipped += not placed
+    return skipped
+
+
+def figure_text_boxes(figure, *, draw: bool = True) -> list[tuple[str, tuple[float, float, float, float],
+                                                                    tuple[float, float, float, float]]]:
+    """Every text a matplotlib figure draws, with its box and the figure's frame, in pixels.
+
+    Titles, axis labels, the tick labels inside each axis's view, annotations, legend
+    entries and titles, figure texts; invisible or empty ones left out. The figure is
+    drawn first (:func:`agg_renderer`).
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure
+    draw : bool, keyword-only
+        False: measure the layout of the figure's last draw on its Agg canvas (the
+        shadekit figures draw once to place their labels, outside the layout).
+
+    Returns
+    -------
+    list of (str, (x0, y0, x1, y1), (0, 0, width, height))
+        Ready for :func:`label_collisions`.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: PLC0415
+
+    drawn = not draw and isinstance(figure.canvas, FigureCanvasAgg)
+    renderer = figure.canvas.get_renderer() if drawn else agg_renderer(figure)
+    frame = (0.0, 0.0, figure.bbox.width, figure.bbox.height)
+    texts = list(figure.texts)
+    if getattr(figure, "_suptitle", None) is not None:
+        texts.append(figure._suptitle)
+    legends = list(figure.legends)
+    for axes in figure.axes:
+        if not axes.get_visible():
+            continue
+        texts += [axes.title, axes._left_title, axes._right_title, axes.xaxis.label, axes.yaxis.label, *axes.texts]
+        for axis in (axes.xaxis, axes.yaxis):
+            low, high = sorted(axis.get_view_interval())
+            span = max(high - low, 1e-300)
+            for tick in axis.get_major_ticks() + axis.get_minor_ticks():
+                if low - 1e-9 * span <= tick.get_loc() <= high + 1e-9 * span:
+                    texts += [tick.label1, tick.label2]
+        if axes.get_legend() is not None:
+            legends.append(axes.get_legend())
+    for legend in legends:
+        texts += [*legend.get_texts(), legend.get_title()]
+    boxes, seen = [], set()
+    for text in texts:
+        if id(text) in seen or not text.get_visible() or not text.get_text().strip():
+            continue
+        seen.add(id(text))
+        extent = text.get_window_extent(renderer)
+        boxes.append((text.get_text(), (extent.x0, extent.y0, extent.x1, extent.y1), frame))
+    return boxes

@@ -119,14 +119,16 @@ def shadow_volume_figure(scene: Scene, *, name: str = "caster", outlines: bool =
     # Frame the caster, the drawn polygons and the light (with room for the ball), below the title.
     width, height = scene.size
     text = max(9, round(16 * min(width / 640, height / 480)))
-    title = (f"Shadow volume of the {name}: {silhouette.n_cells} silhouette edges seen from the light "
-             f"(z-pass counts +1 entering, -1 leaving)")
+    title = (f"Shadow volume of the {name}: {silhouette.n_cells} silhouette edges seen from the light\n"
+             f"z-pass counts +1 entering a volume, -1 leaving it")
+    longest = max(title.split("\n"), key=len)
     title_actor = add_label(plotter.renderer, title, (width / 2, height - 3), justify="center", valign="top",
-                            font_size=fit_font_size(plotter.renderer, title, text, width - 8), color=(1, 1, 1),
+                            font_size=fit_font_size(plotter.renderer, longest, text, width - 8), color=(1, 1, 1),
                             background=(0, 0, 0), background_opacity=0.6)
     box = [0.0] * 4
     title_actor.GetBoundingBox(plotter.renderer, box)
     band = (height - 3 - (box[3] - box[2]) - 4) / height
+    texts = [(0.0, band * height, float(width), float(height))]  # the title's band: no label there
     offsets = np.array([[dx, dy, dz] for dx in (-1, 1) for dy in (-1, 1) for dz in (-1, 1)]) * radius
     points = np.vstack([scene.surfaces[0].prepared.points, sides.points, light.position + offsets])
     camera = scene.camera
@@ -146,7 +148,8 @@ def shadow_volume_figure(scene: Scene, *, name: str = "caster", outlines: bool =
         actor = add_label(plotter.renderer, label, (6, y), font_size=size, color=colour, background=(0, 0, 0),
                           background_opacity=0.65)
         actor.GetBoundingBox(plotter.renderer, box)
+        texts.append((6 + box[0], y + box[2], 6 + box[1], y + box[3]))
         y += box[3] - box[2] + 3
     place_labels(plotter.renderer, [(light.position, "point light", (1.0, 0.0))], font_size=size,
-                 color=(0, 0, 0), background=LIGHT_COLOUR)
+                 color=(0, 0, 0), background=LIGHT_COLOUR, avoid=texts)
     return plotter
