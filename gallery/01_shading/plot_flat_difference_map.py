@@ -41,6 +41,7 @@ out.mkdir(parents=True, exist_ok=True)
 
 # The shared bunny (found beside the checkout or the working directory), else pyvista's ant.
 fine_name, fine_mesh = find_mesh("stanford-bunny", substitute="ant", start=globals().get("__file__"))
+fine_name = {"stanford-bunny": "bunny"}.get(fine_name, fine_name)
 ellipsoid = pv.ParametricEllipsoid(1.5, 1.0, 0.7, u_res=24, v_res=14)
 
 # %%

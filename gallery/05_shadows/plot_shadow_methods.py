@@ -53,6 +53,7 @@ out.mkdir(parents=True, exist_ok=True)
 # The scenes, 160 x 120 pixels (the figures draw each pixel as 2 x 2). The bunny comes
 # from the shared meshes; without them pyvista's bundled ant (open shells too) stands in.
 caster_name, caster = find_mesh("stanford-bunny", substitute="ant", start=globals().get("__file__"))
+caster_name = {"stanford-bunny": "bunny"}.get(caster_name, caster_name)
 scenes = {name.replace("bunny", caster_name): scene
           for name, scene in shadow_scenes((160, 120), bunny=caster).items()}
 

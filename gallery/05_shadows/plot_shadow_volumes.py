@@ -47,8 +47,8 @@ out.mkdir(parents=True, exist_ok=True)
 view = {"size": (640, 480), "camera_position": (7.0, -9.5, 4.0), "light": "point",
         "light_position": (-2.4, -1.2, 4.8)}
 scenes = {"sphere": caster_over_plane(gap=1.0, **view)}
-found = find_mesh("stanford-bunny", substitute="ant", start=globals().get("__file__"))
-caster_name, caster = found
+caster_name, caster = find_mesh("stanford-bunny", substitute="ant", start=globals().get("__file__"))
+caster_name = {"stanford-bunny": "bunny"}.get(caster_name, caster_name)
 scenes[caster_name] = caster_over_plane(caster, y_up=True, gap=0.0, **{**view, "camera_position": (3.6, -5.0, 2.6)})
 
 # %%
