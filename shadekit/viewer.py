@@ -390,7 +390,7 @@ def build_app(viewer: ViewerModel, *, name: str = "shadekit-view"):
         state.vtk_image = png_data_url(result.vtk)
         state.difference_image = png_data_url(result.difference)
         stats = result.stats
-        state.numbers = (f"interior pixels {stats['pixels']:,}: max {stats['max']} levels, mean {stats['mean']}, "
+        state.numbers = (f"interior pixels {stats['pixels']:,}: max {stats['max']} grey levels, mean {stats['mean']}, "
                          f"within 1 level {100 * stats['within_1']:.2f} %")
         route = "re-shaded existing fragments" if result.reshaded else "full render (transparent)"
         state.timing = (f"shadekit {1e3 * result.seconds['shade']:.1f} ms ({route}), VTK "
@@ -451,15 +451,16 @@ def build_app(viewer: ViewerModel, *, name: str = "shadekit-view"):
                                  mousemove=(ctrl.drag_light, "[$event.offsetX, $event.offsetY, $event.buttons, "
                                                              "$event.target.clientWidth, $event.target.clientHeight]"))
                     with html.Div():
-                        html.Div(f"VTK - shadekit (red: VTK brighter; full at {DIFFERENCE_SCALE:g} levels)",
-                                 classes="text-subtitle-1", style=f"max-width: {width}px")
+                        html.Div("VTK - shadekit", classes="text-subtitle-1")
                         html.Img(src=("difference_image",), style=picture, id="difference-picture",
                                  alt="difference map")
+                        html.Div(f"red: VTK brighter, blue: darker; full colour at {DIFFERENCE_SCALE:g} levels",
+                                 classes="text-caption", style=f"max-width: {width}px")
                 html.Div("{{ numbers }}", id="numbers", classes="mt-2")
                 html.Div("{{ timing }}", id="timing", classes="text-caption")
                 html.Div("The course's model inside VTK's renderer (shader replacements): turn it with the mouse",
                          classes="text-subtitle-1 mt-3")
-                with html.Div(style=f"width: {width}px; height: {height}px;"):
+                with html.Div(style=f"width: {width}px; height: {height}px;", id="course-view"):
                     view = vtk_widgets.VtkRemoteView(interactive.render_window, interactive_ratio=1)
                     ctrl.view_update = view.update
     refresh()

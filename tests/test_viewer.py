@@ -111,6 +111,16 @@ def test_browser_shows_both_pictures_and_the_light_moves(server, browser, tmp_pa
         page.mouse.move(box["x"] + 0.1 * box["width"], box["y"] + 0.9 * box["height"], steps=3)
         page.mouse.up()
         page.wait_for_function("s => document.querySelector('#shadekit-picture').src !== s", arg=moved["src"])
+
+        view = page.locator("#course-view")  # the course's shaders in VTK's renderer turn with the mouse
+        box = view.bounding_box()
+        still = view.screenshot()
+        page.mouse.move(box["x"] + 0.5 * box["width"], box["y"] + 0.5 * box["height"])
+        page.mouse.down()
+        page.mouse.move(box["x"] + 0.8 * box["width"], box["y"] + 0.6 * box["height"], steps=6)
+        page.mouse.up()
+        page.wait_for_timeout(1000)
+        assert view.screenshot() != still
     finally:
         page.close()
     assert (tmp_path / "before.png").stat().st_size > 0 and (tmp_path / "after.png").stat().st_size > 0
