@@ -27,5 +27,12 @@ FACE_NORMALS = "face_normals"
 #: Index of the input cell each triangle came from (cell data).
 SOURCE_CELL = "source_cell"
 
+#: Per-fragment colour of a frame whose surfaces the accuracy budget shaded (``render(scene, "auto")``).
+AUTO_RGB = "auto_rgb"
+#: Pixels whose colour behind a refracting surface came from traced rays (1) or not (0).
+TRACED = "traced"
+#: Share of each light reaching the visible fragment (0 blocked, kt products through glass, 1 lit).
+LIGHT_VISIBILITY = "light_visibility"
+
 #: Colour field of each shading model.
 MODEL_FIELDS = {"flat": FLAT_RGB, "gouraud": GOURAUD_RGB, "phong": PHONG_RGB}

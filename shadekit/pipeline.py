@@ -1,31 +1,95 @@
-"""render(): the one room above the passes. It decides nothing itself: the plan says which
-passes run, and each pass (rasterize, visibility, shade, composite) is a function from
-arrays to arrays in a lower module that never calls back up here (no import cycle).
+"""render(): the one room above the passes. It decides nothing itself: :func:`shadekit.plan`
+lists the passes (rasterize or rasterize every layer, visibility, shade, composite,
+refraction) and each surface's model, and render runs exactly those, in that order.
+Each pass is a function from arrays to arrays in a lower module that never calls back
+up here (no import cycle).
 """
 
 from __future__ import annotations
 
+import dataclasses
+
+import numpy as np
+
 from shadekit._validate import as_choice
+from shadekit.plan import MODELS as PLAN_MODELS
 from shadekit.plan import plan as make_plan
-from shadekit.raster.rasterize import rasterize_with_weights
+from shadekit.raster.rasterize import list_barycentric, rasterize_layers, rasterize_with_weights
 from shadekit.scene import Scene
-from shadekit.shading.fragment import MODELS, Frame, scanline_gouraud, shade_fragments
-from shadekit.shadows.shaded import render_shadowed
-from shadekit.transparency.composite import render_transparent
+from shadekit.shading.fragment import Frame, fragment_positions, list_positions, scanline_gouraud, shade_fragments
+from shadekit.shadows.visibility import opaque_shadow_counts
+from shadekit.transparency.composite import ORDERS, composite_frame
+from shadekit.transparency.refraction import refraction_pass
+from shadekit.transparency.transmission import light_transmission
 
-__all__ = ["render"]
+__all__ = ["render", "light_visibility"]
 
 
-def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = True,
-           scanline: bool = False) -> Frame:
-    """Shade every pixel of ``scene`` with the flat, Gouraud or Phong model.
+def light_visibility(scene: Scene, points, *, method: str, model: str = "phong", coverage=None
+                     ) -> tuple[np.ndarray, np.ndarray]:
+    """The visibility pass: per light, the share that reaches each point.
+
+    0 where an opaque surface blocks the light (the scene's shadow method,
+    :func:`shadekit.shadows.visibility.opaque_shadow_counts`), times kt at each
+    transparent surface the light crosses
+    (:func:`shadekit.transparency.transmission.light_transmission`).
 
     Parameters
     ----------
     scene : Scene
-    model : {"flat", "gouraud", "phong"}
+    points : array_like, shape (n, 3), or (H, W, 3) with ``coverage``
+        World positions of fragments.
+    method : str, keyword-only
+        ``scene.shadows``' method.
+    model : str, keyword-only
+        Which normal Kay's kt reads at a crossing (face normal for flat).
+    coverage : array_like of bool, shape (H, W), optional, keyword-only
+        The z-buffer's coverage for (H, W, 3) points.
+
+    Returns
+    -------
+    share : numpy.ndarray, shape (n_lights, n) or (n_lights, H, W)
+        In [0, 1].
+    count : numpy.ndarray of int64, same shape
+        The method's count of opaque crossings plus the transparent surfaces crossed.
+
+    Examples
+    --------
+    >>> from shadekit.shadows.scenes import caster_over_plane
+    >>> scene = caster_over_plane(size=(32, 24))
+    >>> share, count = light_visibility(scene, [[0.0, 0.0, 0.0], [4.0, 4.0, 0.0]], method="raycast")
+    >>> share.tolist(), count.tolist()
+    ([[0.0, 1.0]], [[2, 0]])
+    """
+    counts = opaque_shadow_counts(scene, points, method=method, coverage=coverage)
+    share = (counts == 0).astype(np.float64)
+    if any(surface.material.transparent for surface in scene.surfaces):
+        flat = np.asarray(points, np.float64)
+        flat = flat[coverage] if coverage is not None else flat
+        through = light_transmission(scene, flat, model=model)
+        if coverage is not None:
+            factor = np.zeros(counts.shape)
+            crossings = np.zeros(counts.shape, np.int64)
+            factor[:, coverage], crossings[:, coverage] = through.factor, through.crossings
+        else:
+            factor, crossings = through.factor, through.crossings
+        share *= factor
+        counts = counts + crossings
+    return share, counts
+
+
+def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = True, scanline: bool = False,
+           tolerance: float | None = None, order: str = "depth") -> Frame:
+    """Shade every pixel of ``scene``: the plan's passes, in order.
+
+    Parameters
+    ----------
+    scene : Scene
+    model : {"flat", "gouraud", "phong", "auto"}
         Where the local model is evaluated: per face, per vertex (colours
-        interpolated), or per fragment (normals interpolated); see the module docstring.
+        interpolated), or per fragment (normals interpolated); ``"auto"``: per surface
+        the cheapest of the three that the accuracy budget expects within
+        ``tolerance`` of the exact picture (:func:`shadekit.plan`).
     perspective_correct : bool, keyword-only
         Interpolate with OpenGL's perspective-correct barycentrics (default), or
         linearly in screen space as the course's scanline does (Gouraud colours and
@@ -33,24 +97,27 @@ def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = Tr
     scanline : bool, keyword-only
         Gouraud only: interpolate the vertex colours with the course's incremental
         scanline (:mod:`shadekit.raster.scanline`, screen-linear, ``I' = I + C``)
-        instead of evaluating barycentrics.
+        instead of evaluating barycentrics; shadows apply per fragment as usual.
+    tolerance : float, keyword-only
+        The budget of ``"auto"`` in 8-bit grey levels, RMS (default 1.0).
+    order : {"depth", "painter"}, keyword-only
+        How transparent fragments are ordered for compositing (per-pixel depth, or the
+        course's painter's order of triangle centres).
 
     Returns
     -------
     Frame
         ``frame.rgb`` (H, W, 3) float64 linear RGB, row 0 at the top;
-        ``frame.to_uint8()`` is comparable with ``vtk_render(scene, "phong")``.
-        When the plan runs transparency (some material has kt > 0), every fragment
-        of each pixel is shaded and composited back to front with the course's
-        ``I = (1 - kt) I1 + kt I2`` (:func:`shadekit.transparency.render_transparent`,
-        depth order), and the frame carries ``kt``, ``transmittance`` and
-        ``layer_count``; light goes straight through (refraction is the ray-traced
-        :func:`shadekit.transparency.trace_refraction`). An opaque scene runs the
-        single z-buffer pass only. When the plan runs shadows (``Scene(shadows=...)``
-        and something can be shadowed), each light's diffuse and specular terms are
-        dropped where it is shadowed (ambient stays) and the frame carries
-        ``shadow_mask`` and ``shadow_count`` (:func:`shadekit.shadows.shaded.render_shadowed`).
-        Transparent scenes are composited without shadows.
+        ``frame.to_uint8()`` is comparable with ``vtk_render(scene, "phong")``;
+        ``frame.surface_models`` the model of each surface. With transparency (some
+        material has kt > 0) every fragment of each pixel is shaded and composited
+        back to front with ``I = (1 - kt) I1 + kt I2`` and the frame carries ``kt``,
+        ``transmittance``, ``layer_count``; with shadows (``Scene(shadows=...)``)
+        each light's diffuse and specular terms are scaled by the share of it that
+        reaches the fragment (0 behind an opaque caster, kt per crossing of a
+        transparent one) and the frame carries ``light_visibility``, ``shadow_mask``
+        and ``shadow_count``; with a refracting surface in view the light behind it is
+        ray-traced (Snell's law) for the pixels that see it, marked in ``traced``.
 
     Examples
     --------
@@ -58,32 +125,77 @@ def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = Tr
     >>> frame = render(default_scene((80, 60)), "phong")
     >>> frame.rgb.shape, frame.to_uint8().dtype
     ((60, 80, 3), dtype('uint8'))
+    >>> render(default_scene((80, 60)), "auto", tolerance=2.0).surface_models  # coarse sphere, flat floor
+    ('phong', 'gouraud')
     """
     if not isinstance(scene, Scene):
         raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
     if not isinstance(model, str):
-        raise TypeError(f"model must be a str, one of {MODELS}, got {model!r}")
-    as_choice(model, "model", MODELS)
+        raise TypeError(f"model must be a str, one of {PLAN_MODELS}, got {model!r}")
+    as_choice(model, "model", PLAN_MODELS)
     if not isinstance(perspective_correct, bool):
         raise TypeError(f"perspective_correct must be a bool, got {perspective_correct!r}")
     if not isinstance(scanline, bool):
         raise TypeError(f"scanline must be a bool, got {scanline!r}")
-    if scanline and model != "gouraud":
-        raise ValueError(f"scanline=True interpolates vertex colours and needs model='gouraud', got model={model!r}")
-    current_plan = make_plan(scene)  # once: it decides the passes and the terms below
-    if current_plan.runs("transparency"):
+    if not isinstance(order, str):
+        raise TypeError(f"order must be a str, one of {ORDERS}, got {order!r}")
+    as_choice(order, "order", ORDERS)
+    if tolerance is not None and model != "auto":
+        raise ValueError(f"tolerance is the budget of model='auto'; model={model!r} is fixed")
+    current = make_plan(scene, model=model, tolerance=tolerance, scanline=scanline, order=order)
+    if current.runs("rasterize_layers"):
         if scanline:
-            raise ValueError("scanline=True cannot composite transparent surfaces (it interpolates one fragment "
-                             "per pixel); use scanline=False for a scene with kt > 0")
-        return render_transparent(scene, model, perspective_correct=perspective_correct)
-    if current_plan.runs("shadows"):
-        if scanline:
-            raise ValueError("scanline=True is not combined with shadows; use scanline=False for Scene(shadows=...)")
-        return render_shadowed(scene, model, perspective_correct=perspective_correct)
-    interpolates = model != "flat"  # flat reads no barycentrics: they are resolved only if asked for later
+            raise ValueError("scanline=True cannot composite transparent surfaces (it walks one fragment per "
+                             "pixel); use scanline=False for a scene with kt > 0")
+        return _render_layers(scene, current, model, perspective_correct, order)
+    models = current.models
+    interpolates = any(m != "flat" for m in models)  # flat reads no barycentrics: resolved only if asked later
     fragments, screen_linear = rasterize_with_weights(scene, perspective_correct=True,
                                                       screen_linear=interpolates and not perspective_correct,
                                                       weights=interpolates)
+    share = counts = None
+    if current.runs("visibility"):
+        share, counts = light_visibility(scene, fragment_positions(scene, fragments), method=current.shadow_method,
+                                         model=models[0], coverage=fragments.coverage)
     if scanline:
-        return scanline_gouraud(scene, fragments, plan=current_plan)
-    return shade_fragments(scene, fragments, model, screen_barycentric=screen_linear, plan=current_plan)
+        frame = scanline_gouraud(scene, fragments, plan=current, visibility=share)
+    else:
+        frame = shade_fragments(scene, fragments, model if model != "auto" else models, plan=current,
+                                screen_barycentric=screen_linear, visibility=share)
+    return _with_visibility(frame, share, counts, fragments.coverage)
+
+
+def _render_layers(scene: Scene, current, model: str, perspective_correct: bool, order: str) -> Frame:
+    """The transparent route: every layer rasterized, visibility, shade, composite, refraction."""
+    models = current.models
+    layers = rasterize_layers(scene, perspective_correct=True)
+    weights = list_barycentric(layers, perspective_correct=perspective_correct)
+    share = counts = None
+    if current.runs("visibility"):
+        positions = list_positions(scene, layers.fragment_surface_id, layers.fragment_face_id,
+                                   layers.fragment_barycentric)
+        share, counts = light_visibility(scene, positions, method=current.shadow_method, model=models[0])
+    refracted = refraction_pass(scene, layers, models[0]) if current.runs("refraction") else None
+    frame = composite_frame(scene, layers, weights, model if model != "auto" else models, order=order,
+                            visibility=share, plan=current, keep=None if refracted is None else refracted.keep,
+                            behind=None if refracted is None else refracted.behind)
+    if refracted is not None:
+        frame = dataclasses.replace(frame, traced=refracted.traced)
+    if share is None:
+        return frame
+    # The visible (front) fragment's share and count, as images.
+    width, height = scene.size
+    front = layers.offsets[:-1][layers.count.ravel() > 0]
+    covered = layers.count > 0
+    image_share = np.ones((len(scene.lights), height, width))
+    image_count = np.zeros((len(scene.lights), height, width), np.int64)
+    image_share[:, covered], image_count[:, covered] = share[:, front], counts[:, front]
+    return _with_visibility(frame, image_share, image_count, covered)
+
+
+def _with_visibility(frame: Frame, share, counts, coverage) -> Frame:
+    if share is None:
+        return frame
+    share = np.where(coverage[None], share, 1.0)
+    return dataclasses.replace(frame, light_visibility=share, shadow_mask=(share < 1.0).any(axis=0) & coverage,
+                               shadow_count=np.where(coverage[None], counts, 0))

@@ -210,3 +210,37 @@ def ndc_depth(scene, t, directions):
     """OpenGL's NDC z of the point at ray parameter t (its distance along the view direction, mapped)."""
     _, forward, _, _ = camera_frame(scene.camera)
     return _ndc(scene, t * np.sum(directions * forward, axis=-1))
+
+
+def segment_hits(origins, directions, t_max, points, triangles, *, t_min=1e-9):
+    """Every crossing of each ray with the triangles, brute force in float64.
+
+    origins, directions (n, 3); t_max (n,) (inf for unbounded). Returns a list with, per
+    ray, the (t, triangle, barycentrics) of its crossings with ``t_min < t < t_max``,
+    sorted by t, hits at the same t (a ray through a shared edge or vertex) kept once.
+    """
+    origins, directions = np.asarray(origins, float), np.asarray(directions, float)
+    t_max = np.broadcast_to(np.asarray(t_max, float), (len(origins),))
+    a, b, c = (points[triangles[:, k]] for k in range(3))
+    t, w = intersect(origins[:, None, :], directions[:, None, :], a[None], b[None], c[None])
+    inside = (w.min(axis=-1) >= -1e-12) & (t > t_min) & (t < t_max[:, None])
+    result = []
+    for ray in range(len(origins)):
+        found = np.flatnonzero(inside[ray])
+        order = found[np.argsort(t[ray, found])]
+        kept, last = [], -np.inf
+        for k in order:
+            if t[ray, k] - last > 1e-9 * max(1.0, abs(t[ray, k])):
+                kept.append((t[ray, k], k, w[ray, k]))
+                last = t[ray, k]
+        result.append(kept)
+    return result
+
+
+def refract_direction(d, n, eta):
+    """Snell's law for unit d arriving against unit n (d·n < 0), eta = n1 / n2; None on total reflection."""
+    cos_i = -float(np.dot(d, n))
+    sin2_t = eta * eta * (1.0 - cos_i * cos_i)
+    if sin2_t > 1.0:
+        return None
+    return eta * d + (eta * cos_i - np.sqrt(1.0 - sin2_t)) * n

@@ -190,9 +190,11 @@ def test_plan_transparency_only_for_visible_transmitting_materials():
         Material(kt=0.3, kt_min=0.1, kt_max=0.9)
 
 
-def test_plan_says_shadows_do_not_run_with_transparency():
+def test_plan_says_shadows_run_through_transparency():
     base = default_scene((40, 30))
     scene = Scene([Surface(base.surfaces[0].mesh, Material(kt=0.5)), base.surfaces[1]], base.lights, base.camera,
                   size=base.size, shadows=True)
-    decision = plan(scene).passes["shadows"]
-    assert not decision.runs and "transparent" in decision.reason
+    current = plan(scene)
+    decision = current.passes["shadows"]
+    assert decision.runs and "transparent" in decision.reason and "kt per crossing" in decision.reason
+    assert current.step_names == ("rasterize_layers", "visibility", "shade", "composite")

@@ -43,10 +43,10 @@ def test_shadow_fields_on_the_image():
 
 
 def test_a_scene_that_cannot_cast_pays_nothing(monkeypatch):
-    import shadekit.shadows.shaded as shaded
+    import shadekit.pipeline as pipeline
 
     calls = []
-    monkeypatch.setattr(shaded, "render_shadowed", lambda *a, **k: calls.append(1))
+    monkeypatch.setattr(pipeline, "light_visibility", lambda *a, **k: calls.append(1))
     lone = Scene([Surface(pv.Sphere(), Material())], [DirectionalLight((0, 0, 1))], Camera((0, 0, 3)),
                  size=(40, 30), shadows=True)
     frame = render(lone, "phong")

@@ -33,14 +33,15 @@ import pyvista as pv
 from shadekit import fields
 from shadekit._threads import run_chunks
 from shadekit._validate import as_choice, read_only_view
-from shadekit.plan import plan as make_plan
 from shadekit.raster import Fragments, LayeredFragments
 from shadekit.raster.geometry import scene_geometry
 from shadekit.raster.scanline import scanline_interpolate
 from shadekit.scene import Scene
 from shadekit.shading import kernels
+from shadekit.terms import scene_terms
 
-__all__ = ["Frame", "fragment_positions", "scanline_gouraud", "shade_arrays", "shade_fragments", "shade_fragment_list", "MODELS"]
+__all__ = ["Frame", "fragment_positions", "list_positions", "scanline_gouraud", "shade_arrays", "shade_fragments",
+           "shade_fragment_list", "shade_mixed", "surface_models", "MODELS"]
 
 #: Cell-data names of a transparent frame's extra fields (kt of the visible fragment,
 #: the background's share, fragments per pixel). To move to :mod:`shadekit.fields`.
@@ -56,7 +57,9 @@ class Frame:
 
     Attributes
     ----------
-    model : {"flat", "gouraud", "phong"}
+    model : {"flat", "gouraud", "phong", "auto"}
+        ``"auto"``: each surface shaded with the model the accuracy budget chose
+        (``surface_models``).
     rgb : (H, W, 3) float64
         Linear RGB, unclamped (a highlight may exceed 1); the scene's background
         where uncovered. Row 0 at the top.
@@ -79,11 +82,20 @@ class Frame:
     order : {"depth", "painter"} or None
         Transparent scenes only: per-pixel depth order, or the painter's triangle order.
     shadow_mask : (H, W) bool or None
-        Scenes whose plan runs shadows only: the visible point is shadowed from at
-        least one light (that light's diffuse and specular terms were dropped there).
+        Scenes whose plan runs shadows only: the visible point gets less than all of
+        at least one light (blocked, or dimmed by a transparent surface in the way).
     shadow_count : (n_lights, H, W) int64 or None
         The counting algorithm's count per light (``Scene.shadows`` picks z-pass,
-        z-fail or ray casting); 0 where uncovered.
+        z-fail or ray casting) plus the transparent surfaces crossed; 0 where uncovered.
+    light_visibility : (n_lights, H, W) float64 or None
+        The share of each light the visible fragment receives (the visibility pass:
+        0 blocked, the product of kt through transparent surfaces, 1 lit).
+    surface_models : tuple of str or None
+        The model each surface was shaded with (``render(scene, "auto")`` records the
+        budget's choices; a fixed model repeats it).
+    traced : (H, W) bool or None
+        Scenes whose plan runs refraction: pixels whose light behind a refracting
+        surface was ray-traced (only those pixels were).
     """
 
     model: str
@@ -99,6 +111,9 @@ class Frame:
     order: str | None = None
     shadow_mask: np.ndarray | None = None
     shadow_count: np.ndarray | None = None
+    light_visibility: np.ndarray | None = None
+    surface_models: tuple[str, ...] | None = None
+    traced: np.ndarray | None = None
 
     @property
     def transparent(self) -> bool:
@@ -164,7 +179,8 @@ class Frame:
             array = np.flipud(array)
             return array.reshape(height * width, *array.shape[2:])
 
-        image.cell_data[fields.MODEL_FIELDS[self.model]] = cells(self.rgb)
+        colour_field = fields.MODEL_FIELDS.get(self.model, fields.AUTO_RGB)
+        image.cell_data[colour_field] = cells(self.rgb)
         image.cell_data[fields.AMBIENT] = cells(self.ambient)
         image.cell_data[fields.DIFFUSE] = cells(self.diffuse)
         image.cell_data[fields.SPECULAR] = cells(self.specular)
@@ -179,7 +195,11 @@ class Frame:
             image.cell_data[KT_FIELD] = cells(self.kt)
             image.cell_data[TRANSMITTANCE_FIELD] = cells(self.transmittance)
             image.cell_data[LAYER_COUNT_FIELD] = cells(self.layer_count)
-        image.cell_data.active_scalars_name = fields.MODEL_FIELDS[self.model]
+        if self.light_visibility is not None:
+            image.cell_data[fields.LIGHT_VISIBILITY] = cells(np.moveaxis(self.light_visibility, 0, -1))
+        if self.traced is not None:
+            image.cell_data[fields.TRACED] = cells(self.traced.astype(np.uint8))
+        image.cell_data.active_scalars_name = colour_field
         return image
 
 
@@ -255,7 +275,7 @@ def shade_arrays(scene: Scene, model: str, surface_id, face_id, front_facing, ba
     (1200, 3)
     """
     as_choice(model, "model", MODELS)
-    plan = make_plan(scene) if plan is None else plan
+    surface_terms = scene_terms(scene) if plan is None else plan.surfaces
     geometry = scene_geometry(scene.surfaces)
     code = kernels.MODEL_CODES[model]
     surface_id, face_id = read_only_view(surface_id, np.int64), read_only_view(face_id, np.int64)
@@ -280,7 +300,7 @@ def shade_arrays(scene: Scene, model: str, surface_id, face_id, front_facing, ba
             raise ValueError(f"visibility must have shape (n_lights, n) = ({n_lights}, {n}), got {visibility.shape}")
     lights = tuple(read_only_view(a, a.dtype) for a in kernels.pack_lights(scene.lights))
     materials = tuple(read_only_view(a, a.dtype) for a in kernels.pack_materials(
-        [surface.material for surface in scene.surfaces], scene.ambient, [p.terms for p in plan.surfaces]))
+        [surface.material for surface in scene.surfaces], scene.ambient, [p.terms for p in surface_terms]))
     view, from_eye = _viewer(scene.camera)
     triangles = read_only_view(geometry.triangles, np.int64)
     points, vertex_normals = read_only_view(geometry.points, np.float64), read_only_view(geometry.vertex_normals, np.float64)
@@ -311,6 +331,106 @@ def shade_arrays(scene: Scene, model: str, surface_id, face_id, front_facing, ba
                visibility, face_offsets, triangles, points, vertex_normals, front_weights, back_weights, view,
                from_eye, *lights, *materials, read_only_view(scene.background, np.float64), *outputs, grain=GRAIN)
     return outputs
+
+
+def surface_models(scene: Scene, model) -> tuple[str, ...]:
+    """One model per surface: ``model`` repeated, or a per-surface sequence checked.
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> surface_models(default_scene((40, 30)), "flat")
+    ('flat', 'flat')
+    """
+    if isinstance(model, str):
+        as_choice(model, "model", MODELS)
+        return (model,) * len(scene.surfaces)
+    models = tuple(model)
+    if len(models) != len(scene.surfaces):
+        raise ValueError(f"model must be one of {MODELS} or one per surface ({len(scene.surfaces)}), got {models!r}")
+    for one in models:
+        as_choice(one, "model", MODELS)
+    return models
+
+
+def shade_mixed(scene: Scene, models, surface_id, face_id, front_facing, barycentric, weights=None, visibility=None,
+                *, plan=None) -> tuple[np.ndarray, ...]:
+    """:func:`shade_arrays` with a model per surface: each group of fragments by its surface's model.
+
+    Parameters
+    ----------
+    scene : Scene
+    models : str or sequence of str
+        One model for all, or one per surface (``plan.models``).
+    surface_id, face_id, front_facing, barycentric, weights, visibility, plan
+        As :func:`shade_arrays` (``barycentric`` of shape (n, 3) whenever a surface interpolates).
+
+    Returns
+    -------
+    rgb, ambient, diffuse, specular : numpy.ndarray, shape (n, 3)
+
+    Examples
+    --------
+    >>> from shadekit.raster import rasterize
+    >>> from shadekit.scenes import default_scene
+    >>> scene = default_scene((40, 30))
+    >>> f = rasterize(scene)
+    >>> rgb, *_ = shade_mixed(scene, ("phong", "flat"), f.surface_id.ravel(), f.face_id.ravel(),
+    ...                       f.front_facing.ravel(), f.barycentric.reshape(-1, 3))
+    >>> rgb.shape
+    (1200, 3)
+    """
+    models = surface_models(scene, models)
+    if len(set(models)) == 1:
+        model = models[0]
+        position_weights = _NO_BARYCENTRIC if model == "flat" else barycentric
+        return shade_arrays(scene, model, surface_id, face_id, front_facing, position_weights,
+                            None if model == "flat" else weights, visibility, plan=plan)
+    surface_id = np.asarray(surface_id)
+    n = len(surface_id)
+    outputs = tuple(np.empty((n, 3)) for _ in range(4))
+    outputs[0][:] = scene.background
+    for model in dict.fromkeys(models):
+        mine = np.flatnonzero(np.isin(surface_id, [i for i, m in enumerate(models) if m == model]))
+        if mine.size == 0:
+            continue
+        position_weights = _NO_BARYCENTRIC if model == "flat" else np.asarray(barycentric)[mine]
+        group_weights = None if weights is None or model == "flat" else np.asarray(weights)[mine]
+        group_visibility = None if visibility is None else np.asarray(visibility)[:, mine]
+        parts = shade_arrays(scene, model, surface_id[mine], np.asarray(face_id)[mine], np.asarray(front_facing)[mine],
+                             position_weights, group_weights, group_visibility, plan=plan)
+        for output, part in zip(outputs, parts):
+            output[mine] = part
+    for output in outputs[1:]:
+        output[surface_id < 0] = 0.0
+    return outputs
+
+
+def list_positions(scene: Scene, surface_id, face_id, barycentric) -> np.ndarray:
+    """World positions of fragments given one per row, from their perspective-correct barycentrics.
+
+    Parameters
+    ----------
+    scene : Scene
+    surface_id, face_id : array_like of int, shape (n,)
+        Each fragment's surface (>= 0) and face in it.
+    barycentric : array_like, shape (n, 3)
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 3)
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> scene = default_scene((40, 30))
+    >>> list_positions(scene, [0], [0], [[1.0, 0.0, 0.0]]).shape
+    (1, 3)
+    """
+    geometry = scene_geometry(scene.surfaces)
+    surface_id, face_id = np.asarray(surface_id, np.int64), np.asarray(face_id, np.int64)
+    corners = geometry.triangles[geometry.face_offsets[surface_id] + face_id]
+    return np.einsum("ij,ijk->ik", np.asarray(barycentric, np.float64), geometry.points[corners])
 
 
 def fragment_positions(scene: Scene, fragments: Fragments) -> np.ndarray:
@@ -351,17 +471,41 @@ def fragment_positions(scene: Scene, fragments: Fragments) -> np.ndarray:
     return positions
 
 
-def scanline_gouraud(scene: Scene, fragments: Fragments, *, plan=None) -> Frame:
-    """Gouraud with the course's incremental scanline: the three terms as 9 channels per vertex.
+def scanline_gouraud(scene: Scene, fragments: Fragments, *, plan=None, visibility=None) -> Frame:
+    """Gouraud with the course's incremental scanline: each vertex's terms walked along the spans.
 
     ``render(scene, "gouraud", scanline=True)`` runs this on ``rasterize(scene)``'s fragments;
     returns the :class:`Frame`.
 
     The vertices are lit by the same kernels as every model (only those of faces that
     own a pixel; negated normals only for faces that show their back), then their
-    terms are walked along the spans.
+    terms are walked along the spans: ambient, diffuse and specular (9 channels), or,
+    with ``visibility``, ambient and each light's diffuse and specular (3 + 6 per
+    light), so that each light's walked terms can be multiplied by its visibility at
+    the pixel: shadows per fragment, as in the barycentric Gouraud.
+
+    Parameters
+    ----------
+    scene : Scene
+    fragments : Fragments
+        ``rasterize(scene)``.
+    plan : Plan, optional, keyword-only
+    visibility : array_like, shape (n_lights, H, W), optional, keyword-only
+        The share of each light reaching each pixel (the visibility pass).
+
+    Returns
+    -------
+    Frame
+
+    Examples
+    --------
+    >>> from shadekit.raster import rasterize
+    >>> from shadekit.scenes import default_scene
+    >>> scene = default_scene((40, 30))
+    >>> frame = scanline_gouraud(scene, rasterize(scene), visibility=np.zeros((1, 30, 40)))
+    >>> float(abs(frame.diffuse).max()), bool(frame.ambient.max() > 0)
+    (0.0, True)
     """
-    plan = make_plan(scene) if plan is None else plan
     geometry = scene_geometry(scene.surfaces)
     n_points = geometry.n_points
     # Each vertex's terms as the shade pass makes them: shade each vertex as a "fragment" at its own corner.
@@ -382,19 +526,36 @@ def scanline_gouraud(scene: Scene, fragments: Fragments, *, plan=None) -> Frame:
     run_chunks(kernels.mark_samples, n, kernels.GOURAUD, read_only_view(fragments.surface_id.reshape(n), np.int64),
                read_only_view(fragments.face_id.reshape(n), np.int64), read_only_view(fragments.front_facing.reshape(n), np.bool_),
                read_only_view(geometry.face_offsets, np.int64), read_only_view(geometry.triangles, np.int64), *needs, grain=GRAIN)
+    n_lights = len(scene.lights)
+    # Without visibility all lights are walked together; with it, one light at a time (one-hot shares).
+    shares = [None] if visibility is None else [np.eye(n_lights)[:, [light]] * np.ones((1, n_points))
+                                                 for light in range(n_lights)]
     sides = []
     for front, need in zip((True, False), needs):
         seen = used & (need != 0)  # only the vertices of faces that own a pixel, on the side they show
-        _, ambient, diffuse, specular = shade_arrays(scene, "gouraud", np.where(seen, surface_id, -1),
-                                                     np.where(seen, face_id, -1), np.full(n_points, front), corner,
-                                                     plan=plan)
-        values = np.hstack([ambient, diffuse, specular])
+        columns = []
+        for share in shares:
+            _, ambient, diffuse, specular = shade_arrays(scene, "gouraud", np.where(seen, surface_id, -1),
+                                                         np.where(seen, face_id, -1), np.full(n_points, front), corner,
+                                                         visibility=share, plan=plan)
+            columns += [diffuse, specular]
+        values = np.hstack([ambient, *columns])
         sides.append([values[start:stop] for start, stop in zip(geometry.point_offsets[:-1], geometry.point_offsets[1:])])
     walked = scanline_interpolate(fragments, sides[0], back_values=sides[1])
-    ambient, diffuse, specular = walked[..., 0:3], walked[..., 3:6], walked[..., 6:9]
+    ambient = walked[..., 0:3]
+    if visibility is None:
+        diffuse, specular = walked[..., 3:6], walked[..., 6:9]
+    else:
+        visibility = np.asarray(visibility, dtype=np.float64).reshape(n_lights, *fragments.face_id.shape)
+        diffuse, specular = np.zeros_like(ambient), np.zeros_like(ambient)
+        for light in range(n_lights):
+            base = 3 + 6 * light
+            diffuse += visibility[light][..., None] * walked[..., base:base + 3]
+            specular += visibility[light][..., None] * walked[..., base + 3:base + 6]
     rgb = ambient + diffuse + specular
     rgb[~fragments.coverage] = scene.background
-    return Frame(model="gouraud", rgb=rgb, ambient=ambient, diffuse=diffuse, specular=specular, fragments=fragments)
+    return Frame(model="gouraud", rgb=rgb, ambient=ambient, diffuse=diffuse, specular=specular, fragments=fragments,
+                 surface_models=("gouraud",) * len(scene.surfaces))
 
 
 def shade_fragments(scene: Scene, fragments: Fragments, model: str, *, screen_barycentric=None, visibility=None,
@@ -415,7 +576,9 @@ def shade_fragments(scene: Scene, fragments: Fragments, model: str, *, screen_ba
         in lights, materials, ambient or background.
     fragments : Fragments
         From :func:`shadekit.rasterize`, perspective-correct.
-    model : {"flat", "gouraud", "phong"}
+    model : {"flat", "gouraud", "phong"} or sequence of them
+        One model for every surface, or one per surface (``plan.models``; the frame's
+        ``model`` is then ``"auto"``).
     screen_barycentric : (H, W, 3) array or None, keyword-only
         Weights to interpolate colours / normals with instead of ``fragments.barycentric``.
     visibility : (n_lights, H, W) array or None, keyword-only
@@ -444,7 +607,7 @@ def shade_fragments(scene: Scene, fragments: Fragments, model: str, *, screen_ba
         raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
     if not isinstance(fragments, Fragments):
         raise TypeError(f"fragments must be Fragments (from rasterize), got {type(fragments).__name__}")
-    as_choice(model, "model", MODELS)
+    models = surface_models(scene, model)
     if fragments.size != scene.size:
         raise ValueError(f"fragments must have the scene's size {scene.size}, got {fragments.size}")
     if not fragments.perspective_correct:
@@ -457,18 +620,19 @@ def shade_fragments(scene: Scene, fragments: Fragments, model: str, *, screen_ba
     weights = None if screen_barycentric is None else np.asarray(screen_barycentric, float).reshape(n, 3)
     if visibility is not None:
         visibility = np.asarray(visibility, float).reshape(len(scene.lights), n)
-    barycentric = _NO_BARYCENTRIC if model == "flat" else fragments.barycentric.reshape(n, 3)  # flat reads none
-    rgb, ambient, diffuse, specular = shade_arrays(
-        scene, model, fragments.surface_id.reshape(n), fragments.face_id.reshape(n),
-        fragments.front_facing.reshape(n), barycentric, weights, visibility,
-        plan=make_plan(scene) if plan is None else plan)
+    # Flat reads no barycentrics: they are resolved (lazily) only when some surface interpolates.
+    barycentric = _NO_BARYCENTRIC if set(models) == {"flat"} else fragments.barycentric.reshape(n, 3)
+    rgb, ambient, diffuse, specular = shade_mixed(
+        scene, models, fragments.surface_id.reshape(n), fragments.face_id.reshape(n),
+        fragments.front_facing.reshape(n), barycentric, weights, visibility, plan=plan)
     image = (height, width, 3)
-    return Frame(model=model, rgb=rgb.reshape(image), ambient=ambient.reshape(image), diffuse=diffuse.reshape(image),
-                 specular=specular.reshape(image), fragments=fragments)
+    return Frame(model=model if isinstance(model, str) else "auto", rgb=rgb.reshape(image),
+                 ambient=ambient.reshape(image), diffuse=diffuse.reshape(image), specular=specular.reshape(image),
+                 fragments=fragments, surface_models=models)
 
 
-def shade_fragment_list(scene: Scene, model: str, surface_id, face_id, barycentric, front_facing, *,
-                        screen_barycentric=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def shade_fragment_list(scene: Scene, model, surface_id, face_id, barycentric, front_facing, *,
+                        screen_barycentric=None, visibility=None, plan=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The local model's terms at a flat list of fragments (any pixels, any layers).
 
     What :func:`shade_fragments` computes at each covered pixel, for fragments given
@@ -487,6 +651,10 @@ def shade_fragment_list(scene: Scene, model: str, surface_id, face_id, barycentr
     front_facing : array_like of bool, shape (n,)
     screen_barycentric : array_like, shape (n, 3), optional, keyword-only
         Weights to interpolate colours / normals with instead of ``barycentric``.
+    visibility : array_like, shape (n_lights, n), optional, keyword-only
+        The share of each light reaching each fragment (all 1 if None).
+    plan : Plan, optional, keyword-only
+        The terms each surface runs (computed if None).
 
     Returns
     -------
@@ -504,10 +672,10 @@ def shade_fragment_list(scene: Scene, model: str, surface_id, face_id, barycentr
     >>> ambient.shape == (layers.n_fragments, 3)
     True
     """
-    as_choice(model, "model", MODELS)
+    models = surface_models(scene, model)
     surface_id = np.asarray(surface_id)
     if len(surface_id) and surface_id.min() < 0:
         raise ValueError(f"surface_id must index scene.surfaces (0 .. {len(scene.surfaces) - 1})")
-    _, ambient, diffuse, specular = shade_arrays(scene, model, surface_id, face_id, front_facing, barycentric,
-                                                 screen_barycentric)
+    _, ambient, diffuse, specular = shade_mixed(scene, models, surface_id, face_id, front_facing, barycentric,
+                                                screen_barycentric, visibility, plan=plan)
     return ambient, diffuse, specular

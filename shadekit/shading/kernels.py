@@ -36,8 +36,8 @@ from shadekit._jit import kernel
 from shadekit._threads import run_chunks
 from shadekit.lighting.model import SPECULAR_CUTOFF
 
-__all__ = ["FLAT", "GOURAUD", "PHONG", "MODEL_CODES", "illuminate_samples", "light_samples", "mark_samples",
-           "pack_lights", "pack_material", "pack_materials", "shade_samples"]
+__all__ = ["FLAT", "GOURAUD", "PHONG", "MODEL_CODES", "budget_faces", "illuminate_samples", "light_samples",
+           "mark_samples", "pack_lights", "pack_material", "pack_materials", "shade_samples"]
 
 _LOG_CUTOFF = math.log(SPECULAR_CUTOFF)
 _DIRECTIONAL, _POINT = 0, 1
@@ -447,3 +447,97 @@ def shade_samples(start, stop, model, surface_id, face_id, front, position_weigh
         rgb[f, 0] = ambient[f, 0] + d0 + s0
         rgb[f, 1] = ambient[f, 1] + d1 + s1
         rgb[f, 2] = ambient[f, 2] + d2 + s2
+
+
+@kernel(inline=True)
+def _colour_at(px, py, pz, nx, ny, nz, view, view_from_eye, kind, vector, radiance, coefficients, clamp,
+               ambient_rgb, kd, ks, shininess, blinn, flags, out, slot):
+    """The whole model (ambient + diffuse + specular) at one sample, into ``out[slot, :]``."""
+    vx, vy, vz = _view(px, py, pz, view, view_from_eye)
+    for c in range(3):
+        out[slot, c] = ambient_rgb[c]
+    if not (flags[0] or flags[1]):
+        return
+    for li in range(kind.shape[0]):
+        dw, sw = _light_weights(px, py, pz, nx, ny, nz, vx, vy, vz, li, kind, vector, coefficients, clamp,
+                                shininess, blinn, flags[0], flags[1], flags[2])
+        for c in range(3):
+            out[slot, c] += radiance[li, c] * (dw * kd[c] + sw * ks[c])
+
+
+@kernel()
+def budget_faces(faces, triangles, points, vertex_normals, face_normals, matrix, width, height, show_back, view,
+                 view_from_eye, kind, vector, radiance, coefficients, clamp, ambient_rgb, kd, ks, shininess, blinn,
+                 flags, sums):
+    """The accuracy budget's sums over sampled faces (see :mod:`shadekit.shading.budget`).
+
+    Per face of ``faces`` seen by the camera (all corners in front, centroid inside the
+    window, counter-clockwise on screen, or clockwise too when ``show_back``): its
+    screen area ``w`` in pixels, the model at its corners (vertex normals), at its
+    centroid with the face normal (flat) and with the renormalised mean vertex normal
+    (Phong), and the per-face mean squared errors of flat and Gouraud against the
+    quadratic through those values. Adds ``w * flat``, ``w * gouraud``, ``w`` and 1 to
+    ``sums[0:4]``.
+    """
+    colours = np.empty((5, 3))
+    sx = np.empty(3)
+    sy = np.empty(3)
+    for f in faces:
+        visible = True
+        for k in range(3):
+            p = points[triangles[f, k]]
+            cw = matrix[3, 0] * p[0] + matrix[3, 1] * p[1] + matrix[3, 2] * p[2] + matrix[3, 3]
+            if not cw > 0.0:
+                visible = False
+                break
+            cx = matrix[0, 0] * p[0] + matrix[0, 1] * p[1] + matrix[0, 2] * p[2] + matrix[0, 3]
+            cy = matrix[1, 0] * p[0] + matrix[1, 1] * p[1] + matrix[1, 2] * p[2] + matrix[1, 3]
+            sx[k] = (cx / cw + 1.0) * 0.5 * width
+            sy[k] = (cy / cw + 1.0) * 0.5 * height
+        if not visible:
+            continue
+        mx, my = (sx[0] + sx[1] + sx[2]) / 3.0, (sy[0] + sy[1] + sy[2]) / 3.0
+        if not (0.0 <= mx <= width and 0.0 <= my <= height):
+            continue
+        area = 0.5 * ((sx[1] - sx[0]) * (sy[2] - sy[0]) - (sx[2] - sx[0]) * (sy[1] - sy[0]))
+        if area > 0.0:
+            side = 1.0
+        elif area < 0.0 and show_back:
+            side = -1.0
+        else:
+            continue
+        weight = abs(area)
+        gx, gy, gz, nx, ny, nz = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+        for k in range(3):
+            v = triangles[f, k]
+            px, py, pz = points[v, 0], points[v, 1], points[v, 2]
+            gx += px / 3.0
+            gy += py / 3.0
+            gz += pz / 3.0
+            vnx, vny, vnz = side * vertex_normals[v, 0], side * vertex_normals[v, 1], side * vertex_normals[v, 2]
+            nx += vnx
+            ny += vny
+            nz += vnz
+            _colour_at(px, py, pz, vnx, vny, vnz, view, view_from_eye, kind, vector, radiance, coefficients, clamp,
+                       ambient_rgb, kd, ks, shininess, blinn, flags, colours, k)
+        _colour_at(gx, gy, gz, side * face_normals[f, 0], side * face_normals[f, 1], side * face_normals[f, 2], view,
+                   view_from_eye, kind, vector, radiance, coefficients, clamp, ambient_rgb, kd, ks, shininess, blinn,
+                   flags, colours, 3)
+        length = math.sqrt(nx * nx + ny * ny + nz * nz)
+        if length > 0.0:
+            nx, ny, nz = nx / length, ny / length, nz / length
+        _colour_at(gx, gy, gz, nx, ny, nz, view, view_from_eye, kind, vector, radiance, coefficients, clamp,
+                   ambient_rgb, kd, ks, shininess, blinn, flags, colours, 4)
+        flat_square, gouraud_square = 0.0, 0.0
+        for c in range(3):
+            mean = (colours[0, c] + colours[1, c] + colours[2, c]) / 3.0
+            bubble = 3.0 * (colours[4, c] - mean)
+            d0, d1, d2 = colours[0, c] - colours[3, c], colours[1, c] - colours[3, c], colours[2, c] - colours[3, c]
+            total = d0 + d1 + d2
+            gouraud = bubble * bubble / 15.0
+            gouraud_square += gouraud / 3.0
+            flat_square += ((d0 * d0 + d1 * d1 + d2 * d2 + total * total) / 12.0 + bubble * total / 6.0 + gouraud) / 3.0
+        sums[0] += weight * flat_square
+        sums[1] += weight * gouraud_square
+        sums[2] += weight
+        sums[3] += 1.0

@@ -10,7 +10,7 @@ import pyvista as pv
 from shadekit import fields
 from shadekit._validate import as_choice
 from shadekit.lighting import Illumination, illuminate, view_vectors
-from shadekit.plan import Plan, plan as make_plan
+from shadekit.terms import scene_terms
 from shadekit.scene import Scene, Surface
 
 __all__ = ["shade", "shade_surface", "sample_points", "toward_viewer"]
@@ -111,7 +111,7 @@ def shade_surface(scene: Scene, index: int, model: str, *, terms=None) -> tuple[
     return mesh, result
 
 
-def shade(scene: Scene, model: str = "gouraud", *, plan: Plan | None = None) -> pv.PolyData | pv.MultiBlock:
+def shade(scene: Scene, model: str = "gouraud", *, plan=None) -> pv.PolyData | pv.MultiBlock:
     """Shade every surface of ``scene`` per face or per vertex, as fields on mesh copies.
 
     Parameters
@@ -149,11 +149,11 @@ def shade(scene: Scene, model: str = "gouraud", *, plan: Plan | None = None) -> 
     if not isinstance(scene, Scene):
         raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
     as_choice(model, "model", ("flat", "gouraud"))
-    plan = make_plan(scene) if plan is None else plan
-    meshes = [shade_surface(scene, i, model, terms=plan.surfaces[i].terms)[0] for i in range(len(scene.surfaces))]
+    surface_terms = scene_terms(scene) if plan is None else plan.surfaces
+    meshes = [shade_surface(scene, i, model, terms=surface_terms[i].terms)[0] for i in range(len(scene.surfaces))]
     if len(meshes) == 1:
         return meshes[0]
     block = pv.MultiBlock()
-    for surface_plan, mesh in zip(plan.surfaces, meshes):
+    for surface_plan, mesh in zip(surface_terms, meshes):
         block[surface_plan.name] = mesh
     return block

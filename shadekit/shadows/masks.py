@@ -49,7 +49,7 @@ from shadekit.shadows.volumes import ShadowVolume, shadow_volume
 
 __all__ = [
     "VisibleSurface", "PixelShadows", "visible_surface", "vertex_shadow_mask", "with_vertex_shadow_mask",
-    "pixel_shadows", "can_cast_shadows", "is_convex", "METHODS",
+    "pixel_shadows", "can_cast_shadows", "is_convex", "METHODS", "viewer_side", "rays_to_light",
 ]
 
 #: Per-pixel methods of :func:`pixel_shadows`.
@@ -336,13 +336,7 @@ def pixel_shadows(scene: Scene, positions, coverage, *, method: str = "zpass", l
     height, width = coverage.shape
     points = positions[coverage]
     camera = scene.camera
-    if camera.parallel:
-        view_direction = np.broadcast_to(np.asarray(camera.direction), points.shape)
-    else:
-        view_direction = points - np.asarray(camera.position)
-    unit = view_direction / np.maximum(np.linalg.norm(view_direction, axis=1, keepdims=True), 1e-300)
-    scale = _scene_scale(scene)
-    seen = points - ray_offset(points, scale)[:, None] * unit  # the side the viewer sees
+    seen, unit, scale = viewer_side(scene, points)
     count = np.zeros((len(chosen), height, width), np.int64)
     viewer = np.full(len(chosen), -1, np.int64)
     seconds = {"volume": 0.0, "count": 0.0}
@@ -391,6 +385,75 @@ def pixel_shadows(scene: Scene, positions, coverage, *, method: str = "zpass", l
     if notes:
         warnings.warn("; ".join(notes), _volume_warning(), stacklevel=2)
     return PixelShadows(method, count, mask, viewer, seconds, tuple(notes))
+
+
+def viewer_side(scene: Scene, points) -> tuple[np.ndarray, np.ndarray, float]:
+    """Surface points moved off the surface toward the viewer: where shadow rays start.
+
+    The side of a surface that is seen decides whether a point there is lit, and depth
+    error lies along the view ray too, so each point moves back along its view ray by
+    :func:`~shadekit.shadows.rays.ray_offset` (far below a pixel).
+
+    Parameters
+    ----------
+    scene : Scene
+        Its camera (eye, or view direction for a parallel camera) and size.
+    points : array_like, shape (n, 3)
+        World positions on the scene's surfaces.
+
+    Returns
+    -------
+    seen : (n, 3) float64
+        The moved points.
+    unit : (n, 3) float64
+        Unit view directions (eye toward point).
+    scale : float
+        The scene's size the offset scales with.
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> seen, unit, scale = viewer_side(default_scene((40, 30)), [[0.0, 0.0, 0.0]])
+    >>> bool(0 < np.linalg.norm(seen) < 1e-6)
+    True
+    """
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    camera = scene.camera
+    if camera.parallel:
+        view_direction = np.broadcast_to(np.asarray(camera.direction), points.shape)
+    else:
+        view_direction = points - np.asarray(camera.position)
+    unit = view_direction / np.maximum(np.linalg.norm(view_direction, axis=1, keepdims=True), 1e-300)
+    scale = _scene_scale(scene)
+    return points - ray_offset(points, scale)[:, None] * unit, unit, scale
+
+
+def rays_to_light(origins, light, scale: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Shadow rays from ``origins`` to ``light``: directions and the ray parameter's end.
+
+    Toward a point light the direction is the segment to the light and ``t_max`` stops
+    one offset short of it (a light on a surface does not shadow itself); toward a
+    directional light the ray is unbounded.
+
+    Parameters
+    ----------
+    origins : array_like, shape (n, 3)
+        Already off the surface (:func:`viewer_side`).
+    light : DirectionalLight or PointLight
+    scale : float
+        The scene's size.
+
+    Returns
+    -------
+    origins (n, 3), directions (n, 3), t_max (n,) or inf
+
+    Examples
+    --------
+    >>> o, d, t = rays_to_light([[0.0, 0, 0]], PointLight((0, 0, 2)), 1.0)
+    >>> d.tolist(), bool(0.99 < t[0] < 1)
+    ([[0.0, 0.0, 2.0]], True)
+    """
+    return _rays_to_light(np.asarray(origins, dtype=np.float64), light, scale)
 
 
 def _volume_warning():

@@ -42,10 +42,10 @@ from shadekit._threads import run_chunks
 from shadekit._validate import as_choice
 from shadekit.raster import LayeredFragments, list_barycentric, rasterize, rasterize_layers
 from shadekit.scene import Scene
-from shadekit.shading.fragment import MODELS, Frame, _surface_groups, shade_fragment_list
+from shadekit.shading.fragment import MODELS, Frame, _surface_groups, shade_fragment_list, surface_models
 from shadekit.transparency.kay import material_transmission, view_normal_z
 
-__all__ = ["ORDERS", "composite_layers", "fragment_transmission", "painter_keys", "render_transparent"]
+__all__ = ["ORDERS", "composite_frame", "composite_layers", "fragment_transmission", "painter_keys", "render_transparent"]
 
 #: Compositing orders :func:`render_transparent` knows.
 ORDERS = ("depth", "painter")
@@ -137,8 +137,9 @@ def _composite_chunk(start, stop, colors, transmission, offsets, rgb, transmitta
             transmittance[p] *= kt
 
 
-def _list_transmission(scene: Scene, layers: LayeredFragments, model: str, weights) -> np.ndarray:
-    """(n,) kt of every listed fragment (see :func:`fragment_transmission`)."""
+def _list_transmission(scene: Scene, layers: LayeredFragments, model, weights) -> np.ndarray:
+    """(n,) kt of every listed fragment (see :func:`fragment_transmission`); ``model`` one or one per surface."""
+    models = surface_models(scene, model)
     transmission = np.zeros(layers.n_fragments)
     view = scene.camera.view_matrix()
     for index, selected in _surface_groups(layers.fragment_surface_id, len(scene.surfaces)):
@@ -149,7 +150,7 @@ def _list_transmission(scene: Scene, layers: LayeredFragments, model: str, weigh
             continue
         faces = layers.fragment_face_id[selected]
         prepared = surface.prepared
-        if model == "flat":
+        if models[index] == "flat":
             normals = prepared.face_normals[faces]
         else:
             corners = prepared.triangles[faces]
@@ -294,24 +295,75 @@ def render_transparent(scene: Scene, model: str = "phong", *, order: str = "dept
         raise TypeError(f"perspective_correct must be a bool, got {perspective_correct!r}")
     layers = rasterize_layers(scene, perspective_correct=True)
     weights = list_barycentric(layers, perspective_correct=perspective_correct)
+    return composite_frame(scene, layers, weights, model, order=order)
+
+
+def composite_frame(scene: Scene, layers: LayeredFragments, weights, model, *, order: str = "depth", visibility=None,
+                    keep=None, behind=None, plan=None) -> Frame:
+    """The shade and composite passes on every listed fragment: each shaded, then each pixel's list blended.
+
+    Parameters
+    ----------
+    scene : Scene
+    layers : LayeredFragments
+        ``rasterize_layers(scene)`` (depth order, front first).
+    weights : array_like, shape (n, 3)
+        Per fragment, the weights to interpolate colours / normals with
+        (``list_barycentric(layers, perspective_correct=...)``).
+    model : {"flat", "gouraud", "phong"} or sequence of them
+        One model, or one per surface (``plan.models``).
+    order : {"depth", "painter"}, keyword-only
+    visibility : array_like, shape (n_lights, n), optional, keyword-only
+        The share of each light reaching each fragment (the visibility pass).
+    keep : array_like of bool, shape (n,), optional, keyword-only
+        Fragments composited (the refraction pass drops those behind a refracting one).
+    behind : array_like, shape (H, W, 3), optional, keyword-only
+        What lies behind each pixel's last kept fragment (the background by default;
+        the traced light behind a refracting surface).
+    plan : Plan, optional, keyword-only
+
+    Returns
+    -------
+    Frame
+        As :func:`render_transparent`.
+
+    Examples
+    --------
+    >>> from shadekit.raster import rasterize_layers
+    >>> from shadekit.transparency.scenes import layered_planes
+    >>> scene = layered_planes(3)
+    >>> layers = rasterize_layers(scene)
+    >>> frame = composite_frame(scene, layers, layers.fragment_barycentric, "phong")
+    >>> int(frame.layer_count.max())
+    3
+    """
     width, height = scene.size
+    weights = np.asarray(weights, dtype=np.float64)
     terms = shade_fragment_list(scene, model, layers.fragment_surface_id, layers.fragment_face_id,
                                 layers.fragment_barycentric, layers.fragment_front_facing,
-                                screen_barycentric=weights)  # ambient, diffuse, specular per fragment
+                                screen_barycentric=weights, visibility=visibility, plan=plan)
     transmission = _list_transmission(scene, layers, model, weights)
+    offsets, pixel = layers.offsets, layers.pixel
+    if keep is not None:
+        keep = np.asarray(keep, dtype=bool)
+        transmission, terms, pixel = transmission[keep], tuple(term[keep] for term in terms), pixel[keep]
+        offsets = np.concatenate([[0], np.cumsum(np.bincount(pixel, minlength=width * height))]).astype(np.int64)
     if order == "painter" and layers.n_layers > 1:
         # Nearest-painted first: sort each pixel's fragments by their triangle's key
         # (ascending = nearest centre first, ties in depth order).
-        rank = np.lexsort((_list_painter_keys(scene, layers), layers.pixel))
+        keys = _list_painter_keys(scene, layers)
+        rank = np.lexsort((keys if keep is None else keys[keep], pixel))
         transmission, terms = transmission[rank], tuple(term[rank] for term in terms)
-    composited = [_composite_lists(term, transmission, layers.offsets) for term in terms]
+    composited = [_composite_lists(term, transmission, offsets) for term in terms]
     ambient, diffuse, specular = (rgb.reshape(height, width, 3) for rgb, _ in composited)
     transmittance = composited[0][1].reshape(height, width)
-    rgb = ambient + diffuse + specular + transmittance[..., None] * np.asarray(scene.background)
-    covered = np.flatnonzero(layers.count.ravel() > 0)
+    background = np.asarray(scene.background) if behind is None else np.asarray(behind, dtype=np.float64)
+    rgb = ambient + diffuse + specular + transmittance[..., None] * background
+    covered = np.flatnonzero(np.diff(offsets) > 0)
     front_kt = np.ones(height * width)
-    front_kt[covered] = transmission[layers.offsets[covered]]
-    return Frame(model=model, rgb=rgb, ambient=ambient, diffuse=diffuse, specular=specular,
-                 fragments=layers.layer(0) if layers.n_layers else rasterize(scene),
-                 kt=front_kt.reshape(height, width), transmittance=transmittance, layer_count=layers.count.copy(),
-                 layers=layers, order=order)
+    front_kt[covered] = transmission[offsets[covered]]
+    models = surface_models(scene, model)
+    return Frame(model=model if isinstance(model, str) else "auto", rgb=rgb, ambient=ambient, diffuse=diffuse,
+                 specular=specular, fragments=layers.layer(0) if layers.n_layers else rasterize(scene),
+                 kt=front_kt.reshape(height, width), transmittance=transmittance,
+                 layer_count=np.diff(offsets).reshape(height, width), layers=layers, order=order, surface_models=models)

@@ -54,13 +54,14 @@ import numpy as np
 from shadekit._validate import as_choice, freeze
 from shadekit.geometry.camera import pixel_ray_ends
 from shadekit.lighting import illuminate
-from shadekit.plan import plan as make_plan
 from shadekit.scene import Scene
+from shadekit.shading.fragment import list_positions
 from shadekit.shadows.rays import closest_hit, ray_offset, scene_bvh
+from shadekit.terms import scene_terms
 from shadekit.transparency.kay import material_transmission, view_normal_z
 
 __all__ = ["refract", "reflect", "primary_rays", "TracedRays", "TracedImage", "trace_rays", "trace_refraction",
-           "MAX_DEPTH"]
+           "RefractedLight", "refraction_pass", "MAX_DEPTH"]
 
 #: Default cap on the number of surface hits along one path.
 MAX_DEPTH = 8
@@ -220,8 +221,40 @@ def _hit_geometry(scene, bvh, triangle, barycentric, model):
     return geometric, shading
 
 
+def _continue_rays(point, d, shading, toward, entering, refractive_index, scale):
+    """The ray that continues from each hit: straight on, refracted (Snell) or totally reflected.
+
+    point, d : (k, 3) the hits and the arriving unit directions; shading : (k, 3) the
+    shading normal flipped to the arriving side; toward : (k, 3) the geometric normal
+    facing the ray; entering : (k,) bool; refractive_index : (k,) the surface's index
+    (1: straight on). Returns the new origins (off the surface, on the side the ray
+    travels to), the new unit directions and the (k,) total-internal-reflection flags.
+    """
+    new_direction = d.copy()
+    tir = np.zeros(len(d), bool)
+    bends = np.flatnonzero(refractive_index != 1.0)
+    if bends.size:
+        index_ratio = np.where(entering[bends], 1.0 / refractive_index[bends], refractive_index[bends])
+        normal = shading[bends].copy()
+        # A shading normal facing away from the ray (grazing, coarse mesh): use the face's.
+        wrong_side = np.sum(d[bends] * normal, axis=1) >= 0
+        normal[wrong_side] = toward[bends][wrong_side]
+        bent, bent_tir = refract(d[bends], normal, index_ratio)
+        # The new ray must leave on the side it travels to; else use the geometric normal.
+        facing = np.sum(bent * toward[bends], axis=1)
+        bad = np.where(bent_tir, facing <= 0, facing >= 0)
+        if bad.any():
+            bent[bad], bent_tir[bad] = refract(d[bends][bad], toward[bends][bad], index_ratio[bad])
+        new_direction[bends] = bent
+        tir[bends] = bent_tir
+    reflected = np.sum(new_direction * toward, axis=1) > 0
+    side = np.where(reflected[:, None], toward, -toward)
+    origin = point + ray_offset(point, scale)[:, None] * side
+    return origin, new_direction, tir
+
+
 def trace_rays(scene: Scene, origins, directions, *, refraction: bool = True, max_depth: int = MAX_DEPTH,
-               model: str = "phong") -> TracedRays:
+               model: str = "phong", bvh=None) -> TracedRays:
     """Trace rays through the scene's transparent surfaces (see the module docstring).
 
     Parameters
@@ -238,6 +271,8 @@ def trace_rays(scene: Scene, origins, directions, *, refraction: bool = True, ma
         Cap on surface hits per path, >= 1 (see the module docstring for the fallback).
     model : {"phong", "flat"}, keyword-only
         Normals for shading, Kay's kt and refraction: interpolated vertex normals or face normals.
+    bvh : BVH, optional, keyword-only
+        ``scene_bvh(scene)`` if the caller has it (built here otherwise).
 
     Returns
     -------
@@ -271,9 +306,9 @@ def trace_rays(scene: Scene, origins, directions, *, refraction: bool = True, ma
     if np.any(~(length > 0)) or not np.isfinite(origins).all():
         raise ValueError("directions must be non-zero and origins finite")
     n = len(origins)
-    bvh = scene_bvh(scene)
+    bvh = scene_bvh(scene) if bvh is None else bvh
     view = scene.camera.view_matrix()
-    plan = make_plan(scene)
+    surface_terms = scene_terms(scene)
     background = np.asarray(scene.background, dtype=np.float64)
     rgb = np.zeros((n, 3))
     weight = np.ones(n)
@@ -306,14 +341,14 @@ def trace_rays(scene: Scene, origins, directions, *, refraction: bool = True, ma
         hits[ray] += 1
         last = depth == max_depth - 1
         continuing = np.zeros(len(ray), bool)
-        new_direction = d.copy()
+        bend_index = np.ones(len(ray))  # refractive index of the surface hit; 1: straight on
         for index, surface in enumerate(scene.surfaces):
             mine = np.flatnonzero(surface_index == index)
             if mine.size == 0:
                 continue
             material = surface.material
             local = illuminate(point[mine], shading[mine], -d[mine], scene.lights, material, scene.ambient,
-                               terms=plan.surfaces[index].terms).rgb
+                               terms=surface_terms[index].terms).rgb
             kt = np.broadcast_to(material_transmission(material, view_normal_z(shading[mine], view)), mine.shape)
             if last:  # the recursion cap: the last hit is opaque (see the module docstring)
                 kt = np.zeros(mine.shape)
@@ -322,30 +357,17 @@ def trace_rays(scene: Scene, origins, directions, *, refraction: bool = True, ma
             weight[ray[mine]] *= kt
             through = mine[kt > 0]
             continuing[through] = True
-            if refraction and material.refracts and through.size:
-                index_ratio = np.where(entering[through], 1.0 / material.refractive_index,
-                                       material.refractive_index)
-                normal = shading[through]
-                # A shading normal facing away from the ray (grazing, coarse mesh): use the face's.
-                wrong_side = np.sum(d[through] * normal, axis=1) >= 0
-                normal[wrong_side] = toward[through][wrong_side]
-                bent, tir = refract(d[through], normal, index_ratio)
-                # The new ray must leave on the side it travels to; else use the geometric normal.
-                facing = np.sum(bent * toward[through], axis=1)
-                bad = np.where(tir, facing <= 0, facing >= 0)
-                if bad.any():
-                    bent[bad], tir[bad] = refract(d[through][bad], toward[through][bad], index_ratio[bad])
-                new_direction[through] = bent
-                total_internal[ray[through[tir]]] += 1
+            if refraction and material.refracts:
+                bend_index[through] = material.refractive_index
         go = np.flatnonzero(continuing)
         if go.size == 0:
             active = np.zeros(0, np.int64)
             break
-        reflected = np.sum(new_direction[go] * toward[go], axis=1) > 0
-        side = np.where(reflected[:, None], toward[go], -toward[go])
-        offset = ray_offset(point[go], bvh.scale)
-        position[ray[go]] = point[go] + offset[:, None] * side
-        direction[ray[go]] = new_direction[go]
+        origin, new_direction, tir = _continue_rays(point[go], d[go], shading[go], toward[go], entering[go],
+                                                    bend_index[go], bvh.scale)
+        total_internal[ray[go[tir]]] += 1
+        position[ray[go]] = origin
+        direction[ray[go]] = new_direction
         active = ray[go]
     return TracedRays(rgb=rgb, direction=direction, hits=hits, total_internal=total_internal, capped=capped,
                       first_t=first_t)
@@ -422,3 +444,106 @@ def trace_refraction(scene: Scene, *, refraction: bool = True, max_depth: int = 
     return TracedImage(rgb=image(traced.rgb), hits=image(traced.hits), total_internal=image(traced.total_internal),
                        capped=image(traced.capped), coverage=image(np.isfinite(traced.first_t)),
                        refraction=refraction)
+
+
+@dataclass(frozen=True, eq=False)
+class RefractedLight:
+    """The refraction pass's result: where the rasterized lists stop, and what the traced rays saw behind.
+
+    Attributes
+    ----------
+    keep : (n,) bool
+        Listed fragments still composited: each pixel's fragments up to and including
+        its first refracting one (behind it, light arrives bent, not straight).
+    behind : (H, W, 3) float64
+        The light behind each pixel's last kept fragment: the traced colour where the
+        pixel sees a refracting surface, the background elsewhere.
+    traced : (H, W) bool
+        Pixels whose transmitted ray was traced (only those).
+    total_internal : (H, W) int64
+        Total internal reflections along each traced path (the first bend included).
+    """
+
+    keep: np.ndarray
+    behind: np.ndarray
+    traced: np.ndarray
+    total_internal: np.ndarray
+
+    def __post_init__(self):
+        freeze(self)
+
+
+def refraction_pass(scene: Scene, layers, model: str = "phong", *, max_depth: int = MAX_DEPTH) -> RefractedLight:
+    """Trace the light that reaches each pixel through its first refracting surface.
+
+    For every pixel whose fragment list holds a surface with a refractive index other
+    than 1, the view ray is bent at the nearest such fragment by Snell's law (or
+    totally reflected, as :func:`trace_rays` does) and traced on through every further
+    surface with the float64 tracer and BVH; its colour is what the compositing puts
+    behind that fragment (``I = (1 - kt) I1 + kt I2`` with the traced ``I2``). Nothing is
+    traced for the other pixels. Surfaces the traced rays meet are lit without shadows.
+
+    Parameters
+    ----------
+    scene : Scene
+    layers : LayeredFragments
+        ``rasterize_layers(scene)``, depth order.
+    model : {"flat", "gouraud", "phong"}
+        Face normals (flat) or interpolated vertex normals bend the rays and light the hits.
+    max_depth : int, keyword-only
+        Cap on the traced hits behind the first bend.
+
+    Returns
+    -------
+    RefractedLight
+
+    Examples
+    --------
+    >>> from shadekit.raster import rasterize_layers
+    >>> from shadekit.transparency.scenes import glass_sphere
+    >>> scene = glass_sphere(size=(40, 40))
+    >>> light = refraction_pass(scene, rasterize_layers(scene))
+    >>> bool(light.traced[20, 20]), bool(light.traced[0, 0]), bool(light.keep.sum() < len(light.keep))
+    (True, False, True)
+    """
+    if not isinstance(scene, Scene):
+        raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
+    as_choice(model, "model", ("flat", "gouraud", "phong"))
+    width, height = scene.size
+    n = layers.n_fragments
+    index_of_surface = np.array([s.material.refractive_index if s.material.refracts else 1.0 for s in scene.surfaces])
+    bends = index_of_surface[layers.fragment_surface_id] != 1.0 if n else np.zeros(0, bool)
+    candidates = np.flatnonzero(bends)
+    pixels, first = np.unique(layers.pixel[candidates], return_index=True)
+    first = candidates[first]  # each pixel's nearest refracting fragment
+    first_of_pixel = np.full(width * height, np.iinfo(np.int64).max)
+    first_of_pixel[pixels] = first
+    keep = np.arange(n) <= first_of_pixel[layers.pixel]
+    behind = np.broadcast_to(np.asarray(scene.background, np.float64), (height * width, 3)).copy()
+    traced = np.zeros(height * width, bool)
+    total_internal = np.zeros(height * width, np.int64)
+    if first.size:
+        surface, face = layers.fragment_surface_id[first], layers.fragment_face_id[first]
+        barycentric = layers.fragment_barycentric[first]
+        point = list_positions(scene, surface, face, barycentric)
+        camera = scene.camera
+        if camera.parallel:
+            d = np.broadcast_to(np.asarray(camera.direction, np.float64), point.shape).copy()
+        else:
+            d = point - np.asarray(camera.position, np.float64)
+            d /= np.linalg.norm(d, axis=1, keepdims=True)
+        bvh = scene_bvh(scene)
+        triangle = bvh.face_offsets[surface] + face
+        normals = "flat" if model == "flat" else "phong"
+        geometric, shading = _hit_geometry(scene, bvh, triangle, barycentric, normals)
+        entering = np.sum(d * geometric, axis=1) < 0
+        toward = np.where(entering[:, None], geometric, -geometric)
+        shading = np.where(entering[:, None], shading, -shading)
+        origin, direction, tir = _continue_rays(point, d, shading, toward, entering, index_of_surface[surface],
+                                                bvh.scale)
+        rays = trace_rays(scene, origin, direction, max_depth=max_depth, model=normals, bvh=bvh)
+        behind[pixels] = rays.rgb
+        traced[pixels] = True
+        total_internal[pixels] = rays.total_internal + tir
+    return RefractedLight(keep=keep, behind=behind.reshape(height, width, 3), traced=traced.reshape(height, width),
+                          total_internal=total_internal.reshape(height, width))

@@ -15,7 +15,7 @@ import pyvista as pv
 from shadekit.scene import Camera, DirectionalLight, Material, PointLight, Scene, Surface
 
 __all__ = ["PALETTE", "layered_planes", "crossing_planes", "checker_floor", "glass_vase", "glass_sphere",
-           "EXACT_KT"]
+           "glass_over_strips", "STRIP_COLORS", "EXACT_KT"]
 
 #: Distinct unsaturated colours for layers.
 PALETTE = ((0.9, 0.3, 0.2), (0.2, 0.8, 0.3), (0.25, 0.35, 0.95), (0.9, 0.85, 0.2), (0.8, 0.3, 0.85),
@@ -167,3 +167,48 @@ def glass_sphere(*, size=(200, 200), refractive_index: float = 1.5, kt: float = 
     light = PointLight(position=(-2.0, -3.0, 4.0), clamp=False)
     return Scene([Surface(sphere, material, name="glass"), *checker_floor(z=0.0, extent=2.5)], [light], camera,
                  ambient=(1, 1, 1), size=size, background=(0.15, 0.16, 0.2))
+
+
+#: The six floor strips of :func:`glass_over_strips`, left to right (distinct at a glance).
+STRIP_COLORS = ((0.85, 0.2, 0.2), (0.9, 0.6, 0.15), (0.85, 0.85, 0.2), (0.2, 0.7, 0.3), (0.2, 0.45, 0.9),
+                (0.6, 0.3, 0.85))
+
+
+def glass_over_strips(*, size=(200, 160), refractive_index: float = 1.5, kt: float = 0.9, resolution: int = 64,
+                      shadows: bool | str = False) -> Scene:
+    """A glass sphere over six coloured floor strips, seen from above at an angle.
+
+    Each strip is one surface, lit only by a directional light from straight above and
+    the ambient light, so every pixel of a strip has the same colour and the strip a
+    pixel shows through the glass can be read off its colour: with refraction most
+    pixels of the sphere show another strip than the one straight behind them.
+
+    Parameters
+    ----------
+    size : (W, H), keyword-only
+    refractive_index : float, keyword-only
+        The sphere's (1: no bending).
+    kt : float, keyword-only
+        The sphere's transmission (1: it shows only what lies behind).
+    resolution : int, keyword-only
+        Sphere segments (theta and phi), >= 8.
+    shadows : bool or str, keyword-only
+        ``Scene(shadows=...)``; the sphere then casts a shadow of kt^2.
+
+    Examples
+    --------
+    >>> scene = glass_over_strips(size=(64, 48))
+    >>> [s.name for s in scene.surfaces][:3], scene.surfaces[0].material.refracts
+    (['glass', 'strip_0', 'strip_1'], True)
+    """
+    _check_count(resolution, "resolution", 8)
+    sphere = pv.Sphere(radius=0.8, center=(0, 0, 1.0), theta_resolution=resolution, phi_resolution=resolution)
+    glass = Material(color=(0.92, 0.95, 1.0), ka=0.05, kd=0.1, ks=0.5, shininess=80, kt=kt,
+                     refractive_index=refractive_index)
+    strips = []
+    for k, color in enumerate(STRIP_COLORS):
+        strip = pv.Plane(center=(-2.5 + k, 0.0, 0.0), direction=(0, 0, 1), i_size=1.0, j_size=4.0)
+        strips.append(Surface(strip, Material(color=color, ka=0.35, kd=0.65, ks=0.0), name=f"strip_{k}"))
+    camera = Camera(position=(0.0, -3.6, 3.4), focal_point=(0.0, 0.0, 0.55), view_up=(0, 0, 1), view_angle=42)
+    return Scene([Surface(sphere, glass, name="glass"), *strips], [DirectionalLight((0.0, 0.0, 1.0))], camera,
+                 ambient=(1, 1, 1), size=size, background=(0.12, 0.13, 0.16), shadows=shadows)
