@@ -1,5 +1,7 @@
 """Image regression of the figures the README and the docs show (pytest-pyvista baselines in tests/image_cache).
 
+The compare figure at the README's size is in tests/test_figure_labels.py (it shares that module's comparisons).
+
 Regenerate deliberately, after looking at the new pictures: ``python -m pytest
 tests/test_figure_images.py --reset_image_cache`` (``--add_missing_images`` for new ones).
 """
@@ -13,16 +15,6 @@ import numpy as np
 import pytest
 
 GALLERY = Path(__file__).resolve().parents[1] / "gallery"
-
-
-def test_compare_figure_at_readme_size_image_regression(verify_image_cache):
-    """The compare figure at the size the README shows (400 x 300 panels, ``shadekit compare``'s default)."""
-    from shadekit.compare import compare
-    from shadekit.scenes import default_scene
-
-    plotter = compare(default_scene((400, 300))).figure()
-    assert plotter.window_size[0] == 1200
-    plotter.show()
 
 
 def test_shadow_volume_figure_image_regression(verify_image_cache):

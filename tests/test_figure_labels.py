@@ -32,6 +32,15 @@ def test_compare_figure_labels_do_not_overlap(comparisons, size):
         plotter.close()
 
 
+def test_compare_figure_at_readme_size_image_regression(comparisons, verify_image_cache):
+    """The compare figure at the size the README shows (400 x 300 panels, ``shadekit compare``'s default)."""
+    plotter = comparisons[(400, 300)].figure()
+    assert plotter.window_size[0] == 1200
+    plotter.render_window.SetMultiSamples(0)
+    plotter.disable_anti_aliasing()
+    plotter.show()
+
+
 @pytest.mark.parametrize("window_size", [(1600, 500), (1200, 600), (960, 300)])
 def test_hexcone_figure_labels_do_not_overlap(window_size):
     from shadekit.colors.plots import plot_hexcones
