@@ -231,7 +231,8 @@ def _parser() -> argparse.ArgumentParser:
     render = commands.add_parser("render", parents=[debug],
                                  help="one picture of a mesh, or N frames of a light orbiting it (and a GIF)")
     render.add_argument("mesh", help="a mesh file pyvista can read")
-    render.add_argument("--model", default="phong", choices=("flat", "gouraud", "phong"), help="shading model")
+    render.add_argument("--model", default="phong", choices=("flat", "gouraud", "phong", "auto"),
+                        help="shading model; auto: the cheapest expected within 1 grey level RMS (shadekit.plan)")
     render.add_argument("--out", required=True,
                         help="PNG path; with --orbit, a folder for frame_000.png ... and orbit.gif")
     render.add_argument("--size", nargs=2, type=int, metavar=("W", "H"), help="image size in pixels (400 400)")

@@ -25,7 +25,7 @@ from shadekit.transparency.transmission import light_transmission
 __all__ = ["render", "light_visibility"]
 
 
-def light_visibility(scene: Scene, points, *, method: str, model: str = "phong", coverage=None
+def light_visibility(scene: Scene, points, *, method: str, model="phong", coverage=None
                      ) -> tuple[np.ndarray, np.ndarray]:
     """The visibility pass: per light, the share that reaches each point.
 
@@ -41,8 +41,9 @@ def light_visibility(scene: Scene, points, *, method: str, model: str = "phong",
         World positions of fragments.
     method : str, keyword-only
         ``scene.shadows``' method.
-    model : str, keyword-only
-        Which normal Kay's kt reads at a crossing (face normal for flat).
+    model : str or sequence of str, keyword-only
+        Which normal Kay's kt reads at a crossing (face normal for flat), one model or
+        one per surface.
     coverage : array_like of bool, shape (H, W), optional, keyword-only
         The z-buffer's coverage for (H, W, 3) points.
 
@@ -156,7 +157,7 @@ def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = Tr
     share = counts = None
     if current.runs("visibility"):
         share, counts = light_visibility(scene, fragment_positions(scene, fragments), method=current.shadow_method,
-                                         model=models[0], coverage=fragments.coverage)
+                                         model=models, coverage=fragments.coverage)
     if scanline:
         frame = scanline_gouraud(scene, fragments, plan=current, visibility=share)
     else:
@@ -174,8 +175,8 @@ def _render_layers(scene: Scene, current, model: str, perspective_correct: bool,
     if current.runs("visibility"):
         positions = list_positions(scene, layers.fragment_surface_id, layers.fragment_face_id,
                                    layers.fragment_barycentric)
-        share, counts = light_visibility(scene, positions, method=current.shadow_method, model=models[0])
-    refracted = refraction_pass(scene, layers, models[0]) if current.runs("refraction") else None
+        share, counts = light_visibility(scene, positions, method=current.shadow_method, model=models)
+    refracted = refraction_pass(scene, layers, models) if current.runs("refraction") else None
     frame = composite_frame(scene, layers, weights, model if model != "auto" else models, order=order,
                             visibility=share, plan=current, keep=None if refracted is None else refracted.keep,
                             behind=None if refracted is None else refracted.behind)

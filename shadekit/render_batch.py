@@ -18,7 +18,7 @@ from shadekit.bench.records import Progress
 from shadekit.distributed import task_runner
 from shadekit.scene import PointLight
 from shadekit.scenes import mesh_scene
-from shadekit.shading.fragment import MODELS
+from shadekit.plan import MODELS
 from shadekit.pipeline import render
 
 __all__ = ["orbit_frame", "render_orbit", "render_picture"]
@@ -39,8 +39,8 @@ def orbit_frame(mesh, size, model: str, weld: bool, index: int, count: int) -> n
         The mesh (never modified).
     size : (W, H)
         Image size in pixels.
-    model : {"flat", "gouraud", "phong"}
-        Shading model.
+    model : {"flat", "gouraud", "phong", "auto"}
+        Shading model (``"auto"``: the accuracy budget's choice, 1 grey level).
     weld : bool
         Merge coincident points first.
     index, count : int
@@ -74,8 +74,8 @@ def render_picture(mesh, path, *, model: str = "phong", size=(400, 400), weld: b
         The mesh.
     path : str or path-like
         The PNG file (its folder is created).
-    model : {"flat", "gouraud", "phong"}, keyword-only
-        Shading model.
+    model : {"flat", "gouraud", "phong", "auto"}, keyword-only
+        Shading model (``"auto"``: the accuracy budget's choice, 1 grey level).
     size : (W, H), keyword-only
         Image size in pixels.
     weld : bool, keyword-only
@@ -109,8 +109,8 @@ def render_orbit(mesh, folder, count: int, *, model: str = "phong", size=(400, 4
         Created if missing.
     count : int
         Number of frames (the light turns a full circle).
-    model : {"flat", "gouraud", "phong"}, keyword-only
-        Shading model.
+    model : {"flat", "gouraud", "phong", "auto"}, keyword-only
+        Shading model (``"auto"``: the accuracy budget's choice, 1 grey level).
     size : (W, H), keyword-only
         Image size in pixels.
     weld : bool, keyword-only

@@ -307,3 +307,38 @@ def test_refraction_with_shadows_and_total_internal_reflection_stays_finite():
     frame = render(scene, "flat")
     assert np.isfinite(frame.rgb).all() and frame.traced.any()
     assert frame.light_visibility[0][frame.surface_id > 0].min() < 1.0  # the glass's shadow on the strips
+
+
+def test_compare_json_carries_the_pass_list_and_the_models():
+    from shadekit.compare import compare
+
+    scene = caster_over_plane(size=(64, 48))
+    data = json.loads(json.dumps(compare(scene).as_dict()))
+    assert [step["name"] for step in data["plan"]["steps"]] == ["rasterize", "shade"]
+    assert data["plan"]["models"]["caster"]["model"] == "phong"
+
+
+from hypothesis import HealthCheck, given, settings, strategies as st  # noqa: E402
+
+
+@settings(max_examples=12, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(shadows=st.sampled_from([False, "zpass", "zfail", "raycast", "stencil-zpass"]),
+       kt=st.sampled_from([0.0, 0.3, 1.0]), kay=st.booleans(), index=st.sampled_from([1.0, 1.33, 2.4]),
+       model=st.sampled_from(["flat", "gouraud", "phong", "auto"]), light=st.sampled_from(["directional", "point"]))
+def test_every_combination_of_effects_renders_finite_pixels(shadows, kt, kay, index, model, light):
+    scene = caster_over_plane(light=light, size=(40, 30))
+    sphere, plane = scene.surfaces
+    look = dict(color=(0.6, 0.8, 1.0), ka=0.1, kd=0.5, ks=0.3, shininess=20)
+    if kay and kt > 0:
+        material = Material(**look, kt_min=0.1, kt_max=kt, refractive_index=index)
+    else:
+        material = Material(**look, kt=kt, refractive_index=index)
+    scene = dataclasses.replace(scene, surfaces=(Surface(sphere.mesh, material, name="s"), plane), shadows=shadows)
+    frame = render(scene, model)
+    current = plan(scene, model=model)
+    assert np.isfinite(frame.rgb).all() and frame.rgb.min() >= 0
+    assert frame.surface_models == current.models
+    assert (frame.traced is not None) == current.runs("refraction")
+    assert (frame.light_visibility is not None) == current.runs("visibility")
+    if frame.light_visibility is not None:
+        assert frame.light_visibility.min() >= 0 and frame.light_visibility.max() <= 1

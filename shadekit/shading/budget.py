@@ -22,7 +22,9 @@ the squared error of each model over the triangle (moments of the barycentrics:
 
 Faces are weighted by their area on screen in pixels, channels averaged, and the
 estimate is ``255 sqrt(weighted mean)``: RMS over the surface's pixels and channels in
-8-bit grey levels, what ``shadekit bench accuracy`` measures. Phong is not estimated
+8-bit grey levels, what ``shadekit bench accuracy`` measures; times ``1 - kt`` for a
+transparent surface, whose own colour enters the composite with that weight
+(``1 - kt_min`` for Kay's, its largest). Phong is not estimated
 (nothing in the scene is more accurate to compare it with); it is the fallback when
 neither cheaper model is expected to meet the tolerance.
 
@@ -139,7 +141,12 @@ def estimate_models(scene: Scene, index: int, terms=None, *, max_faces: int = MA
     if covered <= 0:
         return ModelEstimate({"flat": 0.0, "gouraud": 0.0}, costs, int(seen))
 
+    # A transparent surface's own colour enters the picture weighted by 1 - kt (its
+    # largest weight for Kay's model): its error does too.
+    material = scene.surfaces[index].material
+    weight = 1.0 - (material.kt_min if material.kay else material.kt)
+
     def rms(total):
-        return float(255.0 * np.sqrt(max(total / covered, 0.0)))
+        return float(weight * 255.0 * np.sqrt(max(total / covered, 0.0)))
 
     return ModelEstimate({"flat": rms(flat_sum), "gouraud": rms(gouraud_sum)}, costs, int(seen))

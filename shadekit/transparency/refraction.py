@@ -473,7 +473,7 @@ class RefractedLight:
         freeze(self)
 
 
-def refraction_pass(scene: Scene, layers, model: str = "phong", *, max_depth: int = MAX_DEPTH) -> RefractedLight:
+def refraction_pass(scene: Scene, layers, model="phong", *, max_depth: int = MAX_DEPTH) -> RefractedLight:
     """Trace the light that reaches each pixel through its first refracting surface.
 
     For every pixel whose fragment list holds a surface with a refractive index other
@@ -488,8 +488,10 @@ def refraction_pass(scene: Scene, layers, model: str = "phong", *, max_depth: in
     scene : Scene
     layers : LayeredFragments
         ``rasterize_layers(scene)``, depth order.
-    model : {"flat", "gouraud", "phong"}
-        Face normals (flat) or interpolated vertex normals bend the rays and light the hits.
+    model : {"flat", "gouraud", "phong"} or sequence of them
+        One model or one per surface: face normals (flat) or interpolated vertex
+        normals bend the rays at each surface; the traced hits are lit with face
+        normals only if every refracting surface is flat.
     max_depth : int, keyword-only
         Cap on the traced hits behind the first bend.
 
@@ -508,7 +510,11 @@ def refraction_pass(scene: Scene, layers, model: str = "phong", *, max_depth: in
     """
     if not isinstance(scene, Scene):
         raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
-    as_choice(model, "model", ("flat", "gouraud", "phong"))
+    models = (model,) * len(scene.surfaces) if isinstance(model, str) else tuple(model)
+    if len(models) != len(scene.surfaces):
+        raise ValueError(f"model must be one model or one per surface ({len(scene.surfaces)}), got {model!r}")
+    for one in models:
+        as_choice(one, "model", ("flat", "gouraud", "phong"))
     width, height = scene.size
     n = layers.n_fragments
     index_of_surface = np.array([s.material.refractive_index if s.material.refracts else 1.0 for s in scene.surfaces])
@@ -534,8 +540,11 @@ def refraction_pass(scene: Scene, layers, model: str = "phong", *, max_depth: in
             d /= np.linalg.norm(d, axis=1, keepdims=True)
         bvh = scene_bvh(scene)
         triangle = bvh.face_offsets[surface] + face
-        normals = "flat" if model == "flat" else "phong"
-        geometric, shading = _hit_geometry(scene, bvh, triangle, barycentric, normals)
+        geometric, shading = _hit_geometry(scene, bvh, triangle, barycentric, "phong")
+        flat = np.array([m == "flat" for m in models])[surface]
+        shading[flat] = geometric[flat]  # a flat surface bends light at its face normal
+        refracting = {models[i] for i in range(len(models)) if index_of_surface[i] != 1.0}
+        normals = "flat" if refracting == {"flat"} else "phong"
         entering = np.sum(d * geometric, axis=1) < 0
         toward = np.where(entering[:, None], geometric, -geometric)
         shading = np.where(entering[:, None], shading, -shading)

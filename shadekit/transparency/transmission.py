@@ -65,7 +65,7 @@ def _transparent_bvh(scene: Scene, indices):
     return build_bvh(np.concatenate(points), np.concatenate(triangles), face_offsets=offsets)
 
 
-def _crossing_kt(scene: Scene, indices, bvh, triangle, barycentric, directions, model: str) -> np.ndarray:
+def _crossing_kt(scene: Scene, indices, bvh, triangle, barycentric, directions, models) -> np.ndarray:
     """kt at each crossing: the material's, or Kay's from |N·L| with the shading normal."""
     kt = np.empty(len(triangle))
     surface_slot, face = bvh.locate(triangle)
@@ -78,7 +78,7 @@ def _crossing_kt(scene: Scene, indices, bvh, triangle, barycentric, directions, 
             kt[mine] = material.kt
             continue
         prepared = scene.surfaces[index].prepared
-        if model == "flat":
+        if models[index] == "flat":
             normals = prepared.face_normals[face[mine]]
         else:
             corners = prepared.triangles[face[mine]]
@@ -90,7 +90,7 @@ def _crossing_kt(scene: Scene, indices, bvh, triangle, barycentric, directions, 
     return kt
 
 
-def light_transmission(scene: Scene, points, *, model: str = "phong", max_crossings: int = MAX_CROSSINGS
+def light_transmission(scene: Scene, points, *, model="phong", max_crossings: int = MAX_CROSSINGS
                        ) -> LightTransmission:
     """The share of each light that the scene's transparent surfaces pass to ``points``.
 
@@ -100,8 +100,9 @@ def light_transmission(scene: Scene, points, *, model: str = "phong", max_crossi
         Its transparent surfaces (kt > 0 or Kay's) are crossed; opaque ones are ignored.
     points : array_like, shape (n, 3)
         World positions on the scene's surfaces (visible fragments, of any layer).
-    model : {"flat", "gouraud", "phong"}, keyword-only
-        Which normal Kay's kt reads at a crossing (face normal for flat).
+    model : {"flat", "gouraud", "phong"} or sequence of them, keyword-only
+        Which normal Kay's kt reads at a crossing (face normal for flat): one model, or
+        one per surface.
     max_crossings : int, keyword-only
         Crossings followed per ray; a ray with more is taken as blocked after them.
 
@@ -123,7 +124,11 @@ def light_transmission(scene: Scene, points, *, model: str = "phong", max_crossi
     """
     if not isinstance(scene, Scene):
         raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
-    as_choice(model, "model", ("flat", "gouraud", "phong"))
+    models = (model,) * len(scene.surfaces) if isinstance(model, str) else tuple(model)
+    if len(models) != len(scene.surfaces):
+        raise ValueError(f"model must be one model or one per surface ({len(scene.surfaces)}), got {model!r}")
+    for one in models:
+        as_choice(one, "model", ("flat", "gouraud", "phong"))
     if not isinstance(max_crossings, (int, np.integer)) or isinstance(max_crossings, bool) or max_crossings < 1:
         raise ValueError(f"max_crossings must be an integer >= 1, got {max_crossings!r}")
     points = np.asarray(points, dtype=np.float64)
@@ -154,7 +159,7 @@ def light_transmission(scene: Scene, points, *, model: str = "phong", max_crossi
             found = np.flatnonzero(hits.hit)
             ray = active[found]
             kt = _crossing_kt(scene, indices, bvh, hits.triangle[found], hits.barycentric[found], directions[ray],
-                              model)
+                              models)
             factor[row, ray] *= kt
             crossings[row, ray] += 1
             t_min[ray] = hits.t[found] + step[ray]
