@@ -91,3 +91,28 @@ def test_the_estimate_sees_only_what_faces_the_camera():
     assert 0.3 * total < estimate.costs["flat"] < 0.7 * total
     pixels = render(scene, "flat").coverage.sum()
     assert estimate.costs["phong"] == pytest.approx((1 + INTERPOLATION_COST) * pixels, rel=0.02)
+
+
+def test_the_docs_budget_table_is_what_a_run_gives():
+    """docs/passes.md quotes a run of benchmarks/bench_budget.py: its errors and choices are deterministic."""
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "passes.md").read_text()
+    rows = [line.strip("|").split("|") for line in text.splitlines() if line.startswith("| ellipsoid |")
+            or line.startswith("| torus |")]
+    assert len(rows) >= 10
+    checked = 0
+    for cells in rows:
+        cells = [c.strip() for c in cells]
+        surface, level = cells[0], int(cells[1])
+        if (surface, level) not in {("ellipsoid", 6), ("torus", 8)}:
+            continue
+        scene = accuracy_scene(level, size=(640, 480)) if surface == "ellipsoid" else torus_scene(level, size=(640, 480))
+        reference = reference_render(scene) if surface == "ellipsoid" else reference_render(scene, Torus())
+        for column, model in zip((3, 4, 5), ("flat", "gouraud", "phong")):
+            frame = render(scene, model)
+            measured = measure_errors(frame.rgb, frame.coverage, reference)["rms"] * 255
+            assert measured == pytest.approx(float(cells[column]), abs=0.0005 + 1e-9), (surface, level, model)
+        assert cells[6].endswith(f"({plan(scene, tolerance=1.0).surfaces[0].model})")
+        checked += 1
+    assert checked == 2
