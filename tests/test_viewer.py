@@ -21,7 +21,7 @@ import pytest
 from _browser import WEBGL, launched
 
 from shadekit import rasterize, render
-from shadekit.viewer import ViewerModel, ViewerState
+from shadekit.viewer import ViewerModel, ViewerState, viewer_models
 
 SIZE = (240, 180)
 START_TIMEOUT = 90.0
@@ -146,6 +146,10 @@ def test_viewer_model_reshades_the_same_pixels_as_rendering_again():
         phong = viewer.update(ViewerState(model="phong"))
         assert phong.stats["max"] <= 1  # VTK's Phong is shadekit's Phong
         assert viewer.update(ViewerState(model="gouraud")).stats["max"] > 5  # VTK's "Gouraud" is not
+        if "auto" in viewer_models():  # the planner's budgeted model per surface
+            auto = viewer.update(ViewerState(model="auto"))
+            assert auto.reshaded and auto.stats["pixels"] > 0
+            assert set(viewer.surface_models(ViewerState(model="auto"))) <= {"flat", "gouraud", "phong"}
         with pytest.raises(ValueError, match="kt"):
             ViewerState(kt=1.0)
         with pytest.raises(ValueError, match="model"):
@@ -154,8 +158,10 @@ def test_viewer_model_reshades_the_same_pixels_as_rendering_again():
         viewer.close()
 
 
-def test_view_command_refuses_a_bad_port():
+def test_view_command_refuses_a_bad_port_and_a_missing_mesh():
     from shadekit.cli import main
 
     with pytest.raises(SystemExit, match="shadekit view: --port"):
         main(["view", "--port", "70000"])
+    with pytest.raises(SystemExit, match="shadekit view: mesh file 'no-such-mesh.obj' does not exist"):
+        main(["view", "no-such-mesh.obj", "--port", "0"])
