@@ -148,3 +148,17 @@ def test_matplotlib_boxes_catch_an_overlap():
     problems = label_collisions(figure_text_boxes(figure))
     assert "'first label' overlaps 'second label'" in problems
     assert np.isfinite(figure.bbox.width)
+
+
+def test_shadow_comparison_figure_labels_do_not_overlap():
+    """A point light at the top of the view: its ring's label goes under the panel titles."""
+    from shadekit.shadows.comparison import compare_shadows, shadow_scenes
+
+    scene = shadow_scenes((160, 120), hard_cases=False)["sphere, point"]
+    plotter = compare_shadows(scene, name="sphere, point", repeats=1).figure()
+    try:
+        boxes = text_boxes(plotter)
+        assert sum(text == "point light" for text, _, _ in boxes) == 6
+        assert label_collisions(boxes) == []
+    finally:
+        plotter.close()

@@ -340,9 +340,16 @@ class ShadowComparison:
         for px, py in lights_in_view[:1]:
             for index in range(6):
                 plotter.subplot(index // 3, index % 3)
-                below = py + 5 * scale < panel_h - 2 * text
-                add_label(plotter.renderer, "point light", (px, panel_h - py + (-5 if below else 5) * scale),
-                          font_size=text, color=(0, 0, 0), justify="center", valign="top" if below else "bottom",
+                # Under the ring, and under the panel's title when the light is up there.
+                title = [0.0] * 4
+                actors = plotter.renderer.GetViewProps()
+                for item in range(actors.GetNumberOfItems()):
+                    actor = actors.GetItemAsObject(item)
+                    if hasattr(actor, "GetInput") and actor.GetInput() == panels[index][0]:
+                        actor.GetBoundingBox(plotter.renderer, title)
+                top = min(panel_h - py - 5 * scale, panel_h - 2 - (title[3] - title[2]) - 3)
+                add_label(plotter.renderer, "point light", (float(np.clip(px, 3 * text, panel_w - 3 * text)), top),
+                          font_size=text, color=(0, 0, 0), justify="center", valign="top",
                           background=(1.0, 0.9, 0.0), background_opacity=0.85)
         if len(self.scene.lights) > 1:  # which shadow is whose
             plotter.subplot(0, 0)
