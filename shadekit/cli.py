@@ -264,7 +264,9 @@ def _render(args) -> int:
     out = check_folder_target(args.out, "--out") if args.orbit else check_file_target(args.out, "--out")
     from shadekit.limits import check_frame
 
-    check_frame(*size, what="frame")  # the memory budget on the size alone, before the mesh is read
+    if args.orbit:  # the memory budget on the size alone, before the mesh is read: each orbit frame is held whole
+        check_frame(*size, what="frame")
+    # A single picture is rendered in tiles as small as the budget needs (shadekit.tiles): any size.
     from shadekit.render_batch import render_orbit, render_picture
 
     mesh = read_mesh(args.mesh)

@@ -6,8 +6,10 @@ Every entry that allocates frame buffers (:func:`shadekit.raster.rasterize.raste
 frame needs and raises :class:`MemoryBudgetError` (a ValueError) when the estimate
 is above the budget, with the size, the estimate and the budget in the message. A
 request for a 20000 x 20000 frame is refused at once instead of being killed by the
-kernel's out-of-memory killer half way through. Frames above the budget are refused,
-not rendered in tiles.
+kernel's out-of-memory killer half way through. A whole :class:`~shadekit.shading.fragment.Frame`
+above the budget is refused; :mod:`shadekit.tiles` renders such a frame in tiles
+(pixel-identical) into a PNG with bounded memory, and ``shadekit render`` does so;
+VTK's reference window and the comparison figure cannot be tiled and are refused.
 
 The budget is, in this order: the value given to :func:`set_memory_budget`; the
 environment variable ``SHADEKIT_MEMORY_BUDGET`` (bytes, or a number with a binary
@@ -228,8 +230,10 @@ def check_frame(width: int, height: int, *, n_points: int = 0, n_triangles: int 
         raise MemoryBudgetError(
             f"a {int(width)} x {int(height)} {what} needs about {_gib(estimate)} ({bytes_per_pixel} bytes per pixel"
             f"{f' and {n_triangles} triangles' if n_triangles else ''}), above the memory budget of "
-            f"{_gib(budget)} ({_describe_budget()}); frames above the budget are refused, not tiled: "
-            "use a smaller size")
+            f"{_gib(budget)} ({_describe_budget()}); "
+            + ("a whole frame is not held above the budget: render it in tiles with shadekit.tiles.render_to_png "
+               "(what `shadekit render` does), or use a smaller size" if what == "frame" else
+               f"a {what} is not tiled: use a smaller size"))
     return estimate
 
 

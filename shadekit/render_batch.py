@@ -21,7 +21,7 @@ from shadekit.scenes import mesh_scene
 from shadekit.plan import MODELS
 from shadekit.pipeline import render
 
-__all__ = ["orbit_frame", "render_orbit", "render_picture"]
+__all__ = ["orbit_frame", "orbit_scene", "render_orbit", "render_picture"]
 
 
 def _rotate(vector: np.ndarray, axis: np.ndarray, angle: float) -> np.ndarray:
@@ -51,6 +51,18 @@ def orbit_frame(mesh, size, model: str, weld: bool, index: int, count: int) -> n
     -------
     numpy.ndarray, shape (H, W, 3), uint8
     """
+    return render(orbit_scene(mesh, size, weld, index, count), model).to_uint8()
+
+
+def orbit_scene(mesh, size, weld: bool, index: int, count: int):
+    """The scene of :func:`orbit_frame`: :func:`shadekit.scenes.mesh_scene` with its light turned.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> orbit_scene(pv.Sphere(), (32, 24), False, 0, 4).size
+    (32, 24)
+    """
     scene = mesh_scene(mesh, size=tuple(size), weld=weld)
     light = scene.lights[0]
     centre = np.array(mesh.center, dtype=float)
@@ -62,7 +74,7 @@ def orbit_frame(mesh, size, model: str, weld: bool, index: int, count: int) -> n
         light = replace(light, position=tuple(float(x) for x in position))
     else:
         light = replace(light, to_light=tuple(float(x) for x in _rotate(np.asarray(light.to_light), up, angle)))
-    return render(replace(scene, lights=(light,)), model).to_uint8()
+    return replace(scene, lights=(light,))
 
 
 def render_picture(mesh, path, *, model: str = "phong", size=(400, 400), weld: bool = False) -> Path:
@@ -84,16 +96,19 @@ def render_picture(mesh, path, *, model: str = "phong", size=(400, 400), weld: b
     Returns
     -------
     pathlib.Path
+
+    Notes
+    -----
+    Rendered in tiles and written a strip at a time (:func:`shadekit.tiles.render_to_png`):
+    the pixels of ``render(scene, model).to_uint8()``, in bounded memory at any size.
     """
-    import imageio.v3 as iio
+    from shadekit.tiles import render_to_png
 
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, got {model!r}")
-    image = orbit_frame(mesh, size, model, weld, 0, 1)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    iio.imwrite(path, image, extension=".png")
-    return path
+    return render_to_png(orbit_scene(mesh, size, weld, 0, 1), path, model)
 
 
 def render_orbit(mesh, folder, count: int, *, model: str = "phong", size=(400, 400), weld: bool = False,

@@ -28,6 +28,8 @@ an ordinary ``Fragments``, are built on demand.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from shadekit._threads import run_chunks
@@ -38,7 +40,8 @@ from shadekit.raster.fragments import resolve as _resolve, resolve_barycentric
 from shadekit.raster.geometry import scene_geometry
 from shadekit.scene import Scene
 
-__all__ = ["rasterize", "rasterize_layers", "rasterize_with_weights", "list_barycentric", "screen_linear_weights",
+__all__ = ["rasterize", "rasterize_layers", "rasterize_window", "rasterize_with_weights", "screen_triangles",
+           "list_barycentric", "screen_linear_weights",
            "project", "BAND_HEIGHT"]
 
 #: Rows per band of the raster loop (bands run in parallel threads).
@@ -179,6 +182,97 @@ def rasterize_with_weights(scene: Scene, *, perspective_correct: bool = True, sc
                           primitive_id=primitive.reshape(image), perspective_correct=perspective_correct,
                           screen=screen)
     return fragments, (linear.reshape(height, width, 3) if screen_linear else None)
+
+
+def screen_triangles(scene: Scene) -> ScreenTriangles:
+    """The scene's triangles projected, clipped and snapped to the whole frame's window (no frame buffer).
+
+    What :func:`rasterize_window` draws each tile from: its size is the scene's
+    (points and triangles), not the frame's.
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> screen = screen_triangles(default_scene((40, 30)))
+    >>> screen.window_x.dtype, screen.subpixel
+    (dtype('int64'), 256)
+    """
+    if not isinstance(scene, Scene):
+        raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
+    return _screen_triangles(scene)[0]
+
+
+def rasterize_window(scene: Scene, screen: ScreenTriangles, window, *, perspective_correct: bool = True,
+                     screen_linear: bool = False, weights: bool = True) -> tuple[Fragments, np.ndarray | None]:
+    """One tile of the frame: exactly the fragments the whole frame has in ``window``, in a buffer of its size.
+
+    The whole frame's snapped window coordinates (``screen``, from :func:`screen_triangles`)
+    are shifted by the tile's integer pixel offset: every edge function of the raster
+    loop and the resolve is an exact int64 difference of those coordinates, so each
+    pixel's coverage, depth, face and barycentrics are bit-identical to an untiled
+    :func:`rasterize_with_weights`, ties between triangles included (the draw order is
+    the same).
+
+    Parameters
+    ----------
+    scene : Scene
+    screen : ScreenTriangles
+        ``screen_triangles(scene)``.
+    window : (col0, row0, width, height)
+        The tile's first column and row (row 0 at the top of the frame) and its size,
+        inside the frame.
+    perspective_correct, screen_linear, weights : bool, keyword-only
+        As :func:`rasterize_with_weights`.
+
+    Returns
+    -------
+    (Fragments, linear)
+        The tile's fragments (its own (height, width) arrays) and screen-linear weights or None.
+
+    Examples
+    --------
+    >>> from shadekit.scenes import default_scene
+    >>> scene = default_scene((40, 30))
+    >>> tile, _ = rasterize_window(scene, screen_triangles(scene), (8, 4, 16, 10))
+    >>> whole = rasterize(scene)
+    >>> bool((tile.face_id == whole.face_id[4:14, 8:24]).all() and (tile.depth == whole.depth[4:14, 8:24]).all())
+    True
+    """
+    width, height = scene.size
+    try:
+        col0, row0, tile_width, tile_height = (int(v) for v in window)
+    except (TypeError, ValueError):
+        raise ValueError(f"window must be (col0, row0, width, height), got {window!r}") from None
+    if not (0 <= col0 and 0 <= row0 and tile_width > 0 and tile_height > 0 and col0 + tile_width <= width
+            and row0 + tile_height <= height):
+        raise ValueError(f"window must lie inside the {width} x {height} frame, got {window!r}")
+    check_scene(dataclasses.replace(scene, size=(tile_width, tile_height)), what="tile")
+    bottom = height - row0 - tile_height  # the tile's lowest row in the window frame (y up)
+    # New writable arrays, as the whole frame's raster pass gets (one compiled specialization).
+    X = screen.window_x - kernels.SUBPIXEL * col0
+    Y = screen.window_y - kernels.SUBPIXEL * bottom
+    m = len(screen.triangles)
+    kind, first_band, last_band = np.empty(m, np.int8), np.empty(m, np.int64), np.empty(m, np.int64)
+    run_chunks(kernels.setup_triangles, m, X, Y, np.zeros(len(X), np.int64), screen.triangles, tile_width,
+               tile_height, BAND_HEIGHT, kind, first_band, last_band, grain=GRAIN)
+    band_start, band_triangles = kernels.bin_bands(first_band, last_band,
+                                                   (tile_height + BAND_HEIGHT - 1) // BAND_HEIGHT)
+    depth = np.empty(tile_height * tile_width)
+    primitive = np.empty(tile_height * tile_width, np.int64)
+    run_chunks(kernels.raster_bands, len(band_start) - 1, kernels.NEAREST, X, Y, screen.depth, screen.triangles,
+               band_start, band_triangles, tile_width, tile_height, BAND_HEIGHT, kernels.FILL_RULE, depth, primitive,
+               _UNUSED, _UNUSED)
+    tile_screen = dataclasses.replace(screen, window_x=X, window_y=Y)  # frozen from here on
+    barycentric, linear, front, surface_id, face_id = _resolve(tile_screen, primitive, _NONE,
+                                                               (tile_width, tile_height), perspective_correct,
+                                                               screen_linear, weights)
+    image = (tile_height, tile_width)
+    fragments = Fragments(surface_id=surface_id.reshape(image), face_id=face_id.reshape(image),
+                          resolved_barycentric=barycentric.reshape(*image, 3) if weights else None,
+                          depth=depth.reshape(image), coverage=primitive.reshape(image) >= 0,
+                          front_facing=front.reshape(image), primitive_id=primitive.reshape(image),
+                          perspective_correct=perspective_correct, screen=tile_screen)
+    return fragments, (linear.reshape(*image, 3) if screen_linear else None)
 
 
 def screen_linear_weights(fragments: Fragments) -> np.ndarray:
