@@ -38,6 +38,8 @@ VTK writes the fragment's colour as given, with no gamma: the same linear encodi
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pyvista as pv
 import vtk
@@ -474,17 +476,29 @@ def course_render(scene: Scene, model: str = "phong") -> np.ndarray:
         comparable with ``shadekit.render(scene, model).to_uint8()``. A scene with
         transparent surfaces is composited by VTK's depth peeling (8-bit intermediates).
 
+    Warns
+    -----
+    VTKFidelityWarning
+        For what the shaders do not draw: shadows, refraction.
+
     Examples
     --------
     >>> from shadekit.scenes import default_scene
     >>> course_render(default_scene((40, 30)), "gouraud").shape
     (30, 40, 3)
     """
-    from shadekit.vtkref import scene_plotter, screenshot
+    from shadekit.vtkref import VTKFidelityWarning, scene_plotter, screenshot
 
     if not isinstance(scene, Scene):
         raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
     as_choice(model, "model", MODELS)
+    if scene.shadows:
+        warnings.warn(f"shadows={scene.shadows!r}: the course shader draws no shadows (every light reaches every "
+                      "point)", VTKFidelityWarning, stacklevel=3)
+    for surface in scene.surfaces:
+        if surface.material.refracts:
+            warnings.warn(f"surface {surface.name!r}: the course shader does not refract; it composites the layers "
+                          "straight through", VTKFidelityWarning, stacklevel=3)
     plotter = scene_plotter(scene)
     if any(surface.material.transparent for surface in scene.surfaces):
         from shadekit.transparency.vtk_translucent import default_peels

@@ -74,6 +74,26 @@ def test_phong_on_the_airplane():
 
 
 @pytest.mark.parametrize("model", ["flat", "gouraud", "phong"])
+def test_parallel_camera_blinn_n1000_on_a_torus(model):
+    """Viewer at infinity (V constant, not VTK's eye - P), Blinn with n = 1000, a directional and a blue point light."""
+    torus = pv.ParametricTorus(ringradius=1.0, crosssectionradius=0.4, u_res=30, v_res=20).triangulate()
+    surface = sk.Surface(torus, sk.Material(color=(0.7, 0.6, 0.5), ks=0.5, shininess=1000, specular="blinn"))
+    lights = [sk.DirectionalLight((0.3, 0.5, 1.0)), sk.PointLight((-2.0, 1.0, 2.0), color=(0.4, 0.4, 1.0))]
+    scene = sk.Scene([surface], lights, sk.Camera((0.5, 1.0, 4.0), parallel_scale=1.6), size=SIZE)
+    result = measured(scene, model)
+    assert result["highlight"] > 0.3
+    assert result["within_1"] >= 0.999, result
+    assert result["max"] <= 1, result
+
+
+def test_what_the_course_shader_does_not_draw_is_said():
+    scene = coarse_sphere_scene()
+    with pytest.warns(sk.VTKFidelityWarning, match="no shadows"):
+        vtk_render(sk.Scene(scene.surfaces, scene.lights, scene.camera, size=(40, 30), shadows=True), "flat",
+                   shader="course")
+
+
+@pytest.mark.parametrize("model", ["flat", "gouraud", "phong"])
 def test_kay_transparency(model):
     """kt from |Nz| per fragment, composited by VTK's depth peeling (alpha held in 8 bits: up to 2 levels)."""
     surface = sk.Surface(pv.Sphere(theta_resolution=24, phi_resolution=16),
