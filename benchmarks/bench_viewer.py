@@ -9,7 +9,10 @@ each model, round-robin (one call of each contender per round), median of the ro
   the fragments;
 - ``update``: the viewer's whole update (:meth:`shadekit.viewer.ViewerModel.update`: the
   re-shade, VTK's built-in picture of the same scene drawn and read back, the difference
-  map and its numbers), and its PNG encoding for the browser.
+  map and its numbers), and its PNG encoding for the browser;
+- ``page``: what the app does on a change (``ctrl.refresh``: the update, the three PNGs,
+  the course's shaders re-installed on the interactive view), and that view's next
+  render (what the remote view sends the browser).
 
 Run: ``python benchmarks/bench_viewer.py [--repeat 5] [--json FILE]``.
 """
@@ -26,7 +29,7 @@ import time
 import pyvista as pv
 
 import shadekit as sk
-from shadekit.viewer import ViewerModel, ViewerState, png_data_url
+from shadekit.viewer import ViewerModel, ViewerState, build_app, png_data_url
 
 SIZE = (800, 600)
 MODELS = ("flat", "gouraud", "phong")
@@ -86,6 +89,26 @@ def main() -> None:
         print(f"{model:8s} re-shade {row['reshade_ms']:7.1f} ms | render again {row['render_ms']:7.1f} ms "
               f"(x{full / reshade:.1f}) | viewer update {row['update_ms']:7.1f} ms (VTK {row['vtk_ms']:.1f}, "
               f"difference {row['difference_ms']:.1f}) | + PNG {row['update_and_png_ms']:7.1f} ms")
+    server = build_app(viewer, name="bench")
+    interactive = viewer.plotters[0]
+    for model in MODELS:
+        turn = {"i": 0}
+
+        def move() -> None:
+            turn["i"] ^= 1
+            server.state.model = model
+            server.state.light_azimuth = (20.0, 50.0)[turn["i"]]
+            server.controller.refresh()
+
+        def move_and_draw() -> None:
+            move()
+            interactive.render_window.Render()
+
+        page, page_and_view = median_seconds([move, move_and_draw], args.repeat)
+        row = next(r for r in rows if r["model"] == model)
+        row.update(page_ms=1e3 * page, page_and_view_ms=1e3 * page_and_view)
+        print(f"{model:8s} page update {row['page_ms']:7.1f} ms | + the course-shader view rendered "
+              f"{row['page_and_view_ms']:7.1f} ms")
     viewer.close()
     if args.json:
         with open(args.json, "w") as out:

@@ -416,6 +416,7 @@ def build_app(viewer: ViewerModel, *, name: str = "shadekit-view"):
         state.light_elevation = round(170.0 * v, 1)
 
     ctrl.drag_light = drag
+    ctrl.refresh = refresh  # one whole update of the page (benchmarks/bench_viewer.py times it)
 
     def slider(label, key, low, high, step):
         v3.VSlider(label=label, v_model=(key,), min=low, max=high, step=step, thumb_label=True, hide_details=True,
