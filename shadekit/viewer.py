@@ -183,6 +183,20 @@ class ViewerModel:
     size : (W, H)
         Picture size in pixels.
 
+    Attributes
+    ----------
+    base : Scene
+        The framed scene (its light and materials are replaced by each state's).
+    fragments : Fragments
+        Rasterized once, from ``base``.
+    interior : numpy.ndarray of bool, shape (H, W)
+        Where the difference is measured (:func:`shadekit.course_shader.interior_pixels`
+        of shadekit's and VTK's coverage).
+    plotter : pyvista.Plotter
+        VTK's off-screen window for the built-in panel.
+    plotters : list of pyvista.Plotter
+        Further windows closed with the viewer (the app's interactive view).
+
     Examples
     --------
     >>> model = ViewerModel(size=(40, 30))
@@ -194,6 +208,8 @@ class ViewerModel:
     """
 
     def __init__(self, mesh: pv.DataSet | None = None, size: tuple[int, int] = (400, 300)):
+        if mesh is not None and not isinstance(mesh, pv.DataSet):
+            raise TypeError(f"mesh must be a pyvista DataSet or None, got {type(mesh).__name__}")
         self.base = default_scene(size) if mesh is None else mesh_scene(mesh, size=size)
         self.fragments = rasterize(self.base)  # once: lights and materials do not move pixels
         self.coverage = vtk_coverage(self.base)
@@ -213,7 +229,6 @@ class ViewerModel:
         self.plotter = scene_plotter(self.base)
         self._interpolation = None
         self._actors: list = []
-        #: Further windows that live as long as the viewer (the app's interactive view).
         self.plotters: list = []
 
     def light(self, azimuth: float, elevation: float) -> PointLight:
