@@ -34,11 +34,23 @@ def free_port() -> int:
         return probe.getsockname()[1]
 
 
-@pytest.fixture(scope="module")
-def server(tmp_path_factory):
-    """The app on a free loopback port; always stopped (Ctrl-C, then kill) when the module's tests end."""
+def own_address() -> str | None:
+    """This machine's address on its default route (a UDP connect sends nothing), or None if it has only loopback."""
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
+        try:
+            probe.connect(("10.255.255.255", 1))
+        except OSError:
+            return None
+        address = probe.getsockname()[0]
+    return None if address.startswith("127.") or address == "0.0.0.0" else address
+
+
+@pytest.fixture
+def server(tmp_path):
+    """The app on a free loopback port, one per test (no test depends on another's); always stopped
+    (Ctrl-C, then kill) when the test ends."""
     port = free_port()
-    log = tmp_path_factory.mktemp("viewer") / "server.log"
+    log = tmp_path / "server.log"
     env = dict(os.environ, VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow")
     with open(log, "w") as out:
         process = subprocess.Popen([sys.executable, "-m", "shadekit.cli", "view", "--port", str(port), "--size",
@@ -127,7 +139,9 @@ def test_browser_shows_both_pictures_and_the_light_moves(server, browser, tmp_pa
 
 
 def test_server_binds_loopback_and_stops_on_ctrl_c(server):
-    assert "127.0.0.1" in server["log"].read_text() or server["process"].poll() is None
+    if (outside := own_address()) is not None:  # the machine's own address: nothing listens there
+        with pytest.raises(OSError):
+            socket.create_connection((outside, server["port"]), timeout=2).close()
     process = server["process"]
     process.send_signal(signal.SIGINT)
     process.wait(STOP_TIMEOUT)
