@@ -17,66 +17,11 @@ from shadekit.plan import plan as make_plan
 from shadekit.raster.rasterize import list_barycentric, rasterize_layers, rasterize_with_weights
 from shadekit.scene import Scene
 from shadekit.shading.fragment import Frame, fragment_positions, list_positions, scanline_gouraud, shade_fragments
-from shadekit.shadows.visibility import opaque_shadow_counts
 from shadekit.transparency.composite import ORDERS, composite_frame
 from shadekit.transparency.refraction import refraction_pass
-from shadekit.transparency.transmission import light_transmission
+from shadekit.transparency.transmission import light_visibility
 
-__all__ = ["render", "light_visibility"]
-
-
-def light_visibility(scene: Scene, points, *, method: str, model="phong", coverage=None
-                     ) -> tuple[np.ndarray, np.ndarray]:
-    """The visibility pass: per light, the share that reaches each point.
-
-    0 where an opaque surface blocks the light (the scene's shadow method,
-    :func:`shadekit.shadows.visibility.opaque_shadow_counts`), times kt at each
-    transparent surface the light crosses
-    (:func:`shadekit.transparency.transmission.light_transmission`).
-
-    Parameters
-    ----------
-    scene : Scene
-    points : array_like, shape (n, 3), or (H, W, 3) with ``coverage``
-        World positions of fragments.
-    method : str, keyword-only
-        ``scene.shadows``' method.
-    model : str or sequence of str, keyword-only
-        Which normal Kay's kt reads at a crossing (face normal for flat), one model or
-        one per surface.
-    coverage : array_like of bool, shape (H, W), optional, keyword-only
-        The z-buffer's coverage for (H, W, 3) points.
-
-    Returns
-    -------
-    share : numpy.ndarray, shape (n_lights, n) or (n_lights, H, W)
-        In [0, 1].
-    count : numpy.ndarray of int64, same shape
-        The method's count of opaque crossings plus the transparent surfaces crossed.
-
-    Examples
-    --------
-    >>> from shadekit.shadows.scenes import caster_over_plane
-    >>> scene = caster_over_plane(size=(32, 24))
-    >>> share, count = light_visibility(scene, [[0.0, 0.0, 0.0], [4.0, 4.0, 0.0]], method="raycast")
-    >>> share.tolist(), count.tolist()
-    ([[0.0, 1.0]], [[2, 0]])
-    """
-    counts = opaque_shadow_counts(scene, points, method=method, coverage=coverage)
-    share = (counts == 0).astype(np.float64)
-    if any(surface.material.transparent for surface in scene.surfaces):
-        flat = np.asarray(points, np.float64)
-        flat = flat[coverage] if coverage is not None else flat
-        through = light_transmission(scene, flat, model=model)
-        if coverage is not None:
-            factor = np.zeros(counts.shape)
-            crossings = np.zeros(counts.shape, np.int64)
-            factor[:, coverage], crossings[:, coverage] = through.factor, through.crossings
-        else:
-            factor, crossings = through.factor, through.crossings
-        share *= factor
-        counts = counts + crossings
-    return share, counts
+__all__ = ["render", "light_visibility"]  # light_visibility: the visibility pass, re-exported
 
 
 def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = True, scanline: bool = False,
@@ -176,7 +121,10 @@ def _render_layers(scene: Scene, current, model: str, perspective_correct: bool,
         positions = list_positions(scene, layers.fragment_surface_id, layers.fragment_face_id,
                                    layers.fragment_barycentric)
         share, counts = light_visibility(scene, positions, method=current.shadow_method, model=models)
-    refracted = refraction_pass(scene, layers, models) if current.runs("refraction") else None
+    refracted = None
+    if current.runs("refraction"):
+        shadows = current.shadow_method.removeprefix("stencil-") if current.runs("visibility") else None
+        refracted = refraction_pass(scene, layers, models, shadows=shadows)
     frame = composite_frame(scene, layers, weights, model if model != "auto" else models, order=order,
                             visibility=share, plan=current, keep=None if refracted is None else refracted.keep,
                             behind=None if refracted is None else refracted.behind)

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from shadekit.limits import check_scene, frame_bytes, memory_budget
-from shadekit.pipeline import light_visibility
+from shadekit.transparency.transmission import light_visibility
 from shadekit.plan import plan as make_plan
 from shadekit.raster.rasterize import rasterize_window, screen_triangles
 from shadekit.scene import Scene

@@ -342,3 +342,12 @@ def test_every_combination_of_effects_renders_finite_pixels(shadows, kt, kay, in
     assert (frame.light_visibility is not None) == current.runs("visibility")
     if frame.light_visibility is not None:
         assert frame.light_visibility.min() >= 0 and frame.light_visibility.max() <= 1
+
+
+def test_the_traced_view_through_glass_shows_the_shadows_too():
+    lit = render(glass_over_strips(size=(96, 72)), "phong")
+    shadowed = render(glass_over_strips(size=(96, 72), shadows="raycast"), "phong")
+    traced = shadowed.traced
+    darker = shadowed.rgb[traced].sum(axis=1) < lit.rgb[traced].sum(axis=1) - 1e-9
+    assert darker.sum() > 10  # the glass's own shadow on the strips, seen through the glass
+    assert np.all(shadowed.rgb[traced] <= lit.rgb[traced] + 1e-12)

@@ -59,6 +59,7 @@ from shadekit.shading.fragment import list_positions
 from shadekit.shadows.rays import closest_hit, ray_offset, scene_bvh
 from shadekit.terms import scene_terms
 from shadekit.transparency.kay import material_transmission, view_normal_z
+from shadekit.transparency.transmission import light_visibility
 
 __all__ = ["refract", "reflect", "primary_rays", "TracedRays", "TracedImage", "trace_rays", "trace_refraction",
            "RefractedLight", "refraction_pass", "MAX_DEPTH"]
@@ -253,8 +254,25 @@ def _continue_rays(point, d, shading, toward, entering, refractive_index, scale)
     return origin, new_direction, tir
 
 
+def _lit(scene, index, terms, point, normal, V, shadows, arriving, scale, model):
+    """The local colour at traced hits: every light, or each light scaled by the share of it that arrives."""
+    material = scene.surfaces[index].material
+    if shadows is None or not scene.lights:
+        return illuminate(point, normal, V, scene.lights, material, scene.ambient, terms=terms).rgb
+    # Shadow rays start on the side the traced ray arrives from: back along it by far more
+    # than the camera-side offset the visibility pass adds.
+    seen = point - (1e3 * ray_offset(point, scale))[:, None] * arriving
+    share, _ = light_visibility(scene, seen, method=shadows, model=model)
+    rgb = illuminate(point, normal, V, [], material, scene.ambient, terms=terms).rgb
+    direct = set(terms) - {"ambient"} if terms is not None else {"diffuse", "specular", "attenuation"}
+    for row, light in enumerate(scene.lights):
+        rgb = rgb + share[row][:, None] * illuminate(point, normal, V, [light], material, scene.ambient,
+                                                     terms=direct).rgb
+    return rgb
+
+
 def trace_rays(scene: Scene, origins, directions, *, refraction: bool = True, max_depth: int = MAX_DEPTH,
-               model: str = "phong", bvh=None) -> TracedRays:
+               model: str = "phong", bvh=None, shadows: str | None = None) -> TracedRays:
     """Trace rays through the scene's transparent surfaces (see the module docstring).
 
     Parameters
@@ -273,6 +291,10 @@ def trace_rays(scene: Scene, origins, directions, *, refraction: bool = True, ma
         Normals for shading, Kay's kt and refraction: interpolated vertex normals or face normals.
     bvh : BVH, optional, keyword-only
         ``scene_bvh(scene)`` if the caller has it (built here otherwise).
+    shadows : {"zpass", "zfail", "raycast"} or None, keyword-only
+        Light the hits with each light scaled by the share of it that reaches them
+        (the visibility pass: opaque casters by this method, kt per transparent
+        crossing); None lights them unshadowed.
 
     Returns
     -------
@@ -347,8 +369,8 @@ def trace_rays(scene: Scene, origins, directions, *, refraction: bool = True, ma
             if mine.size == 0:
                 continue
             material = surface.material
-            local = illuminate(point[mine], shading[mine], -d[mine], scene.lights, material, scene.ambient,
-                               terms=surface_terms[index].terms).rgb
+            local = _lit(scene, index, surface_terms[index].terms, point[mine], shading[mine], -d[mine], shadows,
+                         d[mine], bvh.scale, model)
             kt = np.broadcast_to(material_transmission(material, view_normal_z(shading[mine], view)), mine.shape)
             if last:  # the recursion cap: the last hit is opaque (see the module docstring)
                 kt = np.zeros(mine.shape)
@@ -473,7 +495,8 @@ class RefractedLight:
         freeze(self)
 
 
-def refraction_pass(scene: Scene, layers, model="phong", *, max_depth: int = MAX_DEPTH) -> RefractedLight:
+def refraction_pass(scene: Scene, layers, model="phong", *, max_depth: int = MAX_DEPTH,
+                    shadows: str | None = None) -> RefractedLight:
     """Trace the light that reaches each pixel through its first refracting surface.
 
     For every pixel whose fragment list holds a surface with a refractive index other
@@ -481,7 +504,9 @@ def refraction_pass(scene: Scene, layers, model="phong", *, max_depth: int = MAX
     totally reflected, as :func:`trace_rays` does) and traced on through every further
     surface with the float64 tracer and BVH; its colour is what the compositing puts
     behind that fragment (``I = (1 - kt) I1 + kt I2`` with the traced ``I2``). Nothing is
-    traced for the other pixels. Surfaces the traced rays meet are lit without shadows.
+    traced for the other pixels. With ``shadows`` the surfaces the traced rays meet are lit
+    by the share of each light that reaches them (as the visibility pass lights the
+    rasterized fragments), else unshadowed.
 
     Parameters
     ----------
@@ -494,6 +519,8 @@ def refraction_pass(scene: Scene, layers, model="phong", *, max_depth: int = MAX
         normals only if every refracting surface is flat.
     max_depth : int, keyword-only
         Cap on the traced hits behind the first bend.
+    shadows : {"zpass", "zfail", "raycast"} or None, keyword-only
+        The shadow method for the traced hits (None: unshadowed).
 
     Returns
     -------
@@ -550,7 +577,7 @@ def refraction_pass(scene: Scene, layers, model="phong", *, max_depth: int = MAX
         shading = np.where(entering[:, None], shading, -shading)
         origin, direction, tir = _continue_rays(point, d, shading, toward, entering, index_of_surface[surface],
                                                 bvh.scale)
-        rays = trace_rays(scene, origin, direction, max_depth=max_depth, model=normals, bvh=bvh)
+        rays = trace_rays(scene, origin, direction, max_depth=max_depth, model=normals, bvh=bvh, shadows=shadows)
         behind[pixels] = rays.rgb
         traced[pixels] = True
         total_internal[pixels] = rays.total_internal + tir

@@ -26,10 +26,11 @@ import numpy as np
 from shadekit._validate import as_choice, freeze
 from shadekit.scene import Scene
 from shadekit.shadows.masks import rays_to_light, viewer_side
+from shadekit.shadows.visibility import opaque_shadow_counts
 from shadekit.shadows.rays import build_bvh, closest_hit, ray_offset
 from shadekit.transparency.kay import material_transmission
 
-__all__ = ["LightTransmission", "light_transmission", "MAX_CROSSINGS"]
+__all__ = ["LightTransmission", "light_transmission", "light_visibility", "MAX_CROSSINGS"]
 
 #: Crossings followed along one shadow ray before the rest is taken as opaque.
 MAX_CROSSINGS = 64
@@ -167,3 +168,57 @@ def light_transmission(scene: Scene, points, *, model="phong", max_crossings: in
         else:
             factor[row, active] = 0.0  # more crossings than followed: taken as blocked
     return LightTransmission(factor, crossings)
+
+
+def light_visibility(scene: Scene, points, *, method: str, model="phong", coverage=None
+                     ) -> tuple[np.ndarray, np.ndarray]:
+    """The visibility pass: per light, the share that reaches each point.
+
+    0 where an opaque surface blocks the light (the scene's shadow method,
+    :func:`shadekit.shadows.visibility.opaque_shadow_counts`), times kt at each
+    transparent surface the light crosses
+    (:func:`shadekit.transparency.transmission.light_transmission`).
+
+    Parameters
+    ----------
+    scene : Scene
+    points : array_like, shape (n, 3), or (H, W, 3) with ``coverage``
+        World positions of fragments.
+    method : str, keyword-only
+        ``scene.shadows``' method.
+    model : str or sequence of str, keyword-only
+        Which normal Kay's kt reads at a crossing (face normal for flat), one model or
+        one per surface.
+    coverage : array_like of bool, shape (H, W), optional, keyword-only
+        The z-buffer's coverage for (H, W, 3) points.
+
+    Returns
+    -------
+    share : numpy.ndarray, shape (n_lights, n) or (n_lights, H, W)
+        In [0, 1].
+    count : numpy.ndarray of int64, same shape
+        The method's count of opaque crossings plus the transparent surfaces crossed.
+
+    Examples
+    --------
+    >>> from shadekit.shadows.scenes import caster_over_plane
+    >>> scene = caster_over_plane(size=(32, 24))
+    >>> share, count = light_visibility(scene, [[0.0, 0.0, 0.0], [4.0, 4.0, 0.0]], method="raycast")
+    >>> share.tolist(), count.tolist()
+    ([[0.0, 1.0]], [[2, 0]])
+    """
+    counts = opaque_shadow_counts(scene, points, method=method, coverage=coverage)
+    share = (counts == 0).astype(np.float64)
+    if any(surface.material.transparent for surface in scene.surfaces):
+        flat = np.asarray(points, np.float64)
+        flat = flat[coverage] if coverage is not None else flat
+        through = light_transmission(scene, flat, model=model)
+        if coverage is not None:
+            factor = np.zeros(counts.shape)
+            crossings = np.zeros(counts.shape, np.int64)
+            factor[:, coverage], crossings[:, coverage] = through.factor, through.crossings
+        else:
+            factor, crossings = through.factor, through.crossings
+        share *= factor
+        counts = counts + crossings
+    return share, counts
