@@ -29,12 +29,24 @@ class Decision:
 
 @dataclass(frozen=True)
 class SurfacePlan:
-    """The decisions for one surface."""
+    """The decisions for one surface.
+
+    Attributes
+    ----------
+    name : str
+        The surface's (unique) name.
+    decisions : dict of str to Decision
+        Per term of :data:`TERMS`: whether it runs, and why.
+    model : str or None
+        The shading model this surface is drawn with (set by :func:`shadekit.plan`).
+    model_reason : str
+        Why that model.
+    estimates : dict
+        The accuracy budget's expected errors (8-bit grey levels RMS) and costs, when it chose.
+    """
 
     name: str
     decisions: dict[str, Decision]
-    #: The shading model this surface is drawn with, why, and the planner's error estimates
-    #: (8-bit grey levels RMS, per model) when an accuracy budget chose it.
     model: str | None = None
     model_reason: str = ""
     estimates: dict = field(default_factory=dict)
@@ -46,7 +58,18 @@ class SurfacePlan:
 
 
 def in_view(surface, scene: Scene) -> bool:
-    """False when the surface's bounding box lies wholly outside one plane of the view volume."""
+    """False when the surface's bounding box lies wholly outside one plane of the view volume.
+
+    Parameters
+    ----------
+    surface : Surface
+    scene : Scene
+        Its camera, aspect and clipping range.
+
+    Returns
+    -------
+    bool
+    """
     x0, x1, y0, y1, z0, z1 = surface.mesh.bounds
     corners = np.array([(x, y, z, 1.0) for x in (x0, x1) for y in (y0, y1) for z in (z0, z1)])
     camera = scene.camera
@@ -141,7 +164,16 @@ def scene_terms(scene: Scene) -> tuple[SurfacePlan, ...]:
 
 
 def surface_names(scene: Scene) -> list[str]:
-    """Unique names, suffixing repeats with their index."""
+    """The surfaces' names made unique, repeats suffixed with their index.
+
+    Parameters
+    ----------
+    scene : Scene
+
+    Returns
+    -------
+    list of str
+    """
     names, seen = [], {}
     for i, surface in enumerate(scene.surfaces):
         name = surface.name

@@ -70,19 +70,49 @@ class Torus:
             raise ValueError(f"need 0 < minor < major (finite), got major={self.major!r}, minor={self.minor!r}")
 
     def point(self, u, v) -> np.ndarray:
-        """Surface points at angles ``u`` (about the axis) and ``v`` (about the tube), radians: shape (..., 3)."""
+        """Surface points at the angles ``u`` and ``v``.
+
+        Parameters
+        ----------
+        u, v : array_like
+            Radians about the z axis and about the tube; broadcast together.
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., 3)
+        """
         u, v = np.broadcast_arrays(np.asarray(u, float), np.asarray(v, float))
         ring = self.major + self.minor * np.cos(v)
         return np.stack([ring * np.cos(u), ring * np.sin(u), self.minor * np.sin(v)], axis=-1)
 
     def implicit(self, points) -> np.ndarray:
-        """``(|p|^2 + R^2 - r^2)^2 - 4 R^2 (x^2 + y^2)``: negative inside the tube, 0 on the surface."""
+        """``(|p|^2 + R^2 - r^2)^2 - 4 R^2 (x^2 + y^2)``: negative inside the tube, 0 on the surface.
+
+        Parameters
+        ----------
+        points : array_like, shape (..., 3)
+            World frame.
+
+        Returns
+        -------
+        numpy.ndarray, shape (...)
+        """
         p = np.asarray(points, dtype=float)
         squared = np.sum(p * p, axis=-1)
         return (squared + self.major ** 2 - self.minor ** 2) ** 2 - 4 * self.major ** 2 * (p[..., 0] ** 2 + p[..., 1] ** 2)
 
     def normals(self, points) -> np.ndarray:
-        """Outward unit normals (the implicit function's normalised gradient) at ``points``, shape (..., 3)."""
+        """Outward unit normals: the implicit function's normalised gradient.
+
+        Parameters
+        ----------
+        points : array_like, shape (..., 3)
+            World frame, on the surface.
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., 3)
+        """
         p = np.asarray(points, dtype=float)
         squared = np.sum(p * p, axis=-1, keepdims=True)
         gradient = 4 * (squared + self.major ** 2 - self.minor ** 2) * p
@@ -190,6 +220,17 @@ def torus_mesh(n: int, torus: Torus = Torus()) -> pv.PolyData:
 def torus_scene(n: int, *, size=(640, 480), torus: Torus = Torus()) -> Scene:
     """The accuracy sweep's light, camera and material on a tessellated torus.
 
+    Parameters
+    ----------
+    n : int
+        Tube segments of :func:`torus_mesh`.
+    size : (W, H), keyword-only
+    torus : Torus, keyword-only
+
+    Returns
+    -------
+    Scene
+
     Examples
     --------
     >>> torus_scene(8, size=(64, 48)).surfaces[0].prepared.report.normals_source
@@ -234,6 +275,7 @@ class BudgetRun:
         return self.times_s["auto"] / min(self.times_s[m] for m in self.meeting)
 
     def as_dict(self) -> dict:
+        """JSON-ready form, with ``meeting``, ``auto_meets`` and ``cost_ratio``."""
         return asdict(self) | {"meeting": list(self.meeting), "auto_meets": self.auto_meets,
                                "cost_ratio": self.cost_ratio}
 
@@ -252,6 +294,8 @@ def budget_level(surface: str, level: int, *, size=(640, 480), tolerance: float 
         The budget, 8-bit grey levels RMS.
     repeats : int, keyword-only
         Timed calls per model (after one untimed call), alternating between the models.
+    bar : Progress, optional, keyword-only
+        A progress bar to advance.
 
     Returns
     -------
@@ -286,6 +330,20 @@ def run_budget_study(*, ellipsoid_levels=DEFAULT_ELLIPSOID_LEVELS, torus_levels=
                      size=(640, 480), tolerance: float = 1.0, repeats: int = 5, progress: bool = False
                      ) -> list[BudgetRun]:
     """:func:`budget_level` over both surfaces' levels (finest last).
+
+    Parameters
+    ----------
+    ellipsoid_levels, torus_levels : sequence of int, keyword-only
+        Latitude bands of the ellipsoid, tube segments of the torus.
+    size : (W, H), keyword-only
+    tolerance : float, keyword-only
+    repeats : int, keyword-only
+    progress : bool, keyword-only
+        A progress bar on stderr.
+
+    Returns
+    -------
+    list of BudgetRun
 
     Examples
     --------

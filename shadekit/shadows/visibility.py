@@ -28,6 +28,15 @@ __all__ = ["opaque_shadow_counts", "analytic_method"]
 def analytic_method(method: str) -> str:
     """The counting method used at a list of points: the stencil methods' analytic twins.
 
+    Parameters
+    ----------
+    method : str
+        A ``Scene.shadows`` method.
+
+    Returns
+    -------
+    str
+
     Examples
     --------
     >>> analytic_method("stencil-zfail"), analytic_method("raycast")

@@ -155,6 +155,11 @@ def refract(directions, normals, eta) -> tuple[np.ndarray, np.ndarray]:
 def primary_rays(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     """One ray per pixel centre, through the scene camera (VTK's matrices).
 
+    Parameters
+    ----------
+    scene : Scene
+        Its camera, size and clipping range.
+
     Returns
     -------
     origins, directions : numpy.ndarray, shape (H * W, 3)
