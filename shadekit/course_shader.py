@@ -38,21 +38,18 @@ VTK writes the fragment's colour as given, with no gamma: the same linear encodi
 
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
 import pyvista as pv
 import vtk
 
 from shadekit._validate import as_choice
-from shadekit.compare import difference_stats
 from shadekit.lighting.model import SPECULAR_CUTOFF
 from shadekit.plan import plan as make_plan
 from shadekit.scene import Material, Scene, Surface
 from shadekit.shading import kernels
 
-__all__ = ["CENTROID_ATTRIBUTE", "MODELS", "NORMAL_ATTRIBUTE", "agreement", "course_mesh", "course_render",
-           "course_shader_code", "course_shading", "interior_pixels"]
+__all__ = ["CENTROID_ATTRIBUTE", "MODELS", "NORMAL_ATTRIBUTE", "agreement", "course_mesh", "course_shader_code",
+           "course_shading", "interior_pixels"]
 
 #: Shading models the replacements draw.
 MODELS = ("flat", "gouraud", "phong")
@@ -461,58 +458,6 @@ def course_shading(actor: vtk.vtkActor, scene: Scene, model: str = "phong", *, s
     return actor
 
 
-def course_render(scene: Scene, model: str = "phong") -> np.ndarray:
-    """Draw ``scene`` with VTK, every surface through the course's ``model`` (:func:`course_shading`).
-
-    Parameters
-    ----------
-    scene : Scene
-    model : {"flat", "gouraud", "phong"}
-
-    Returns
-    -------
-    numpy.ndarray of uint8, shape (H, W, 3)
-        Row 0 at the top; linear values rounded to nearest and saturated by OpenGL,
-        comparable with ``shadekit.render(scene, model).to_uint8()``. A scene with
-        transparent surfaces is composited by VTK's depth peeling (8-bit intermediates).
-
-    Warns
-    -----
-    VTKFidelityWarning
-        For what the shaders do not draw: shadows, refraction.
-
-    Examples
-    --------
-    >>> from shadekit.scenes import default_scene
-    >>> course_render(default_scene((40, 30)), "gouraud").shape
-    (30, 40, 3)
-    """
-    from shadekit.vtkref import VTKFidelityWarning, scene_plotter, screenshot
-
-    if not isinstance(scene, Scene):
-        raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
-    as_choice(model, "model", MODELS)
-    if scene.shadows:
-        warnings.warn(f"shadows={scene.shadows!r}: the course shader draws no shadows (every light reaches every "
-                      "point)", VTKFidelityWarning, stacklevel=3)
-    for surface in scene.surfaces:
-        if surface.material.refracts:
-            warnings.warn(f"surface {surface.name!r}: the course shader does not refract; it composites the layers "
-                          "straight through", VTKFidelityWarning, stacklevel=3)
-    plotter = scene_plotter(scene)
-    if any(surface.material.transparent for surface in scene.surfaces):
-        from shadekit.transparency.vtk_translucent import default_peels
-
-        plotter.enable_depth_peeling(default_peels(scene), 0.0)
-    for index, surface in enumerate(scene.surfaces):
-        mapper = vtk.vtkPolyDataMapper()
-        mapper.SetInputData(course_mesh(surface, model))
-        actor = vtk.vtkActor()
-        actor.SetMapper(mapper)
-        plotter.renderer.AddActor(course_shading(actor, scene, model, surface=index))
-    return screenshot(plotter, scene)
-
-
 def interior_pixels(covered, surface_id) -> np.ndarray:
     """Pixels whose 3 x 3 neighbourhood is covered and shows one surface (the agreement's domain).
 
@@ -559,7 +504,12 @@ def interior_pixels(covered, surface_id) -> np.ndarray:
 
 
 def agreement(first, second, where) -> dict:
-    """:func:`shadekit.compare.difference_stats` of two uint8 pictures on ``where``, with the full distribution.
+    """How far two uint8 pictures are apart on the pixels ``where``: the distribution of the differences.
+
+    The statistics of :func:`shadekit.compare.difference_stats` (same keys and
+    rounding), computed from the histogram, which is returned too. This module sits
+    below :mod:`shadekit.vtkref` (which draws ``shader="course"`` with it), so it does
+    not import :mod:`shadekit.compare`.
 
     Parameters
     ----------
@@ -587,5 +537,8 @@ def agreement(first, second, where) -> dict:
                          f"{where.shape}")
     if not where.any():
         raise ValueError("where selects no pixel")
-    difference = np.abs(first.astype(np.int64) - second.astype(np.int64)).max(axis=-1)[where]
-    return difference_stats(first, second, where) | {"histogram": np.bincount(difference).tolist()}
+    histogram = np.bincount(np.abs(first.astype(np.int64) - second.astype(np.int64)).max(axis=-1)[where])
+    pixels = int(histogram.sum())
+    return {"pixels": pixels, "max": len(histogram) - 1,
+            "mean": round(float(histogram @ np.arange(len(histogram)) / pixels), 4),
+            "within_1": round(float(histogram[:2].sum() / pixels), 6), "histogram": histogram.tolist()}

@@ -9,6 +9,7 @@ and "phong"; anti-aliasing off so silhouette pixels are not blended.
 
 from __future__ import annotations
 
+import math
 import warnings
 
 import numpy as np
@@ -20,8 +21,10 @@ import vtk  # noqa: E402
 
 from shadekit import fields  # noqa: E402
 from shadekit._validate import as_choice  # noqa: E402
+from shadekit.course_shader import course_mesh, course_shading  # noqa: E402
 from shadekit.geometry.distance import point_triangle_distance  # noqa: E402
 from shadekit.limits import VTK_BYTES_PER_PIXEL, check_scene  # noqa: E402
+from shadekit.raster import rasterize_layers  # noqa: E402
 from shadekit.scene import PointLight, Scene  # noqa: E402
 
 __all__ = ["VTKFidelityWarning", "apply_material", "surface_actor", "surface_mesh", "fidelity_warnings", "screenshot", "vtk_light", "vtk_render",
@@ -326,15 +329,40 @@ def vtk_render(scene: Scene, interpolation: str = "phong", shader: str = "vtk") 
     as_choice(interpolation, "interpolation", ("flat", "gouraud", "phong"))
     as_choice(shader, "shader", ("vtk", "course"))
     if shader == "course":
-        from shadekit.course_shader import course_render  # it builds on this module
-
-        return course_render(scene, interpolation)
+        return _course_render(scene, interpolation)
     fidelity_warnings(scene)
     plotter = scene_plotter(scene)
     for surface in scene.surfaces:
         plotter.renderer.AddActor(surface_actor(surface, scene.ambient, interpolation))
     for light in scene.lights:
         plotter.renderer.AddLight(vtk_light(light))
+    return screenshot(plotter, scene)
+
+
+def _course_render(scene: Scene, model: str) -> np.ndarray:
+    """``vtk_render(scene, model, shader="course")``: every surface through :func:`shadekit.course_shader.course_shading`.
+
+    A scene with transparent surfaces is composited by VTK's depth peeling with
+    ``ceil(L / 2) + 1`` peels for L layers (as ``vtk_translucent`` peels; 8-bit
+    intermediates). Shadows and refraction are not drawn, and a VTKFidelityWarning says so.
+    """
+    if scene.shadows:
+        warnings.warn(f"shadows={scene.shadows!r}: the course shader draws no shadows (every light reaches every "
+                      "point)", VTKFidelityWarning, stacklevel=3)
+    for surface in scene.surfaces:
+        if surface.material.refracts:
+            warnings.warn(f"surface {surface.name!r}: the course shader does not refract; it composites the layers "
+                          "straight through", VTKFidelityWarning, stacklevel=3)
+    plotter = scene_plotter(scene)
+    if any(surface.material.transparent for surface in scene.surfaces):
+        layers = int(rasterize_layers(scene).count.max())  # dual peeling removes two layers per peel
+        plotter.enable_depth_peeling(max(1, math.ceil(layers / 2)) + 1, 0.0)
+    for index, surface in enumerate(scene.surfaces):
+        mapper = vtk.vtkPolyDataMapper()
+        mapper.SetInputData(course_mesh(surface, model))
+        actor = vtk.vtkActor()
+        actor.SetMapper(mapper)
+        plotter.renderer.AddActor(course_shading(actor, scene, model, surface=index))
     return screenshot(plotter, scene)
 
 
