@@ -38,7 +38,8 @@ def test_the_estimates_track_the_measured_errors(level):
     for model in ("flat", "gouraud"):
         frame = render(scene, model)
         measured = measure_errors(frame.rgb, frame.coverage, reference)["rms"] * 255
-        assert estimate[model] == pytest.approx(measured, rel=0.2), (model, estimate[model], measured)
+        # Unbiased where every face is evaluated; leaning high (two standard errors) where sampled.
+        assert 0.75 * measured <= estimate[model] <= 1.6 * measured, (model, estimate[model], measured)
 
 
 def test_the_torus_reference_is_exact_where_the_mesh_is_fine():

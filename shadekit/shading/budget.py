@@ -22,7 +22,10 @@ the squared error of each model over the triangle (moments of the barycentrics:
 
 Faces are weighted by their area on screen in pixels, channels averaged, and the
 estimate is ``255 sqrt(weighted mean)``: RMS over the surface's pixels and channels in
-8-bit grey levels, what ``shadekit bench accuracy`` measures; times ``1 - kt`` for a
+8-bit grey levels, what ``shadekit bench accuracy`` measures. When the faces are
+sampled, the mean square is raised by twice its standard error (the sample's spread),
+so that a mesh whose error lies in a few faces (a small highlight) is not judged by
+a lucky sample. Times ``1 - kt`` for a
 transparent surface, whose own colour enters the composite with that weight
 (``1 - kt_min`` for Kay's, its largest). Phong is not estimated
 (nothing in the scene is more accurate to compare it with); it is the fallback when
@@ -31,7 +34,8 @@ neither cheaper model is expected to meet the tolerance.
 Costs, to pick the cheapest model that meets: local-model evaluations, the course's
 count (flat lights the visible faces, Gouraud the visible vertices, Phong the covered
 pixels: sums of the sampled faces' screen areas, scaled to the whole surface), plus
-:data:`INTERPOLATION_COST` per pixel that Gouraud or Phong interpolates.
+:data:`INTERPOLATION_COST` per pixel that Gouraud or Phong interpolates (flat resolves no
+barycentrics and copies one colour per face).
 Hidden faces behind other surfaces are not detected (the estimate sees every face
 that faces the camera).
 """
@@ -48,13 +52,15 @@ from shadekit.shading import kernels
 __all__ = ["ModelEstimate", "estimate_models", "INTERPOLATION_COST", "MAX_SAMPLED_FACES", "MODEL_ORDER"]
 
 #: Faces sampled per surface (a golden-ratio sequence over the face indices) when it has more.
-MAX_SAMPLED_FACES = 8192
+MAX_SAMPLED_FACES = 2048
 _GOLDEN = 0.6180339887498949
-#: What interpolating one fragment (Gouraud's colour, Phong's normal and position) costs, in
-#: local-model evaluations: measured with benchmarks/bench_budget.py on the ellipsoid at
-#: 640 x 480, where flat (visible faces) and Gouraud (half as many vertices, plus a
-#: colour per pixel) cross over between 36 k and 147 k triangles.
-INTERPOLATION_COST = 0.25
+#: What a fragment that interpolates costs beyond flat's copy (its barycentrics resolved,
+#: Gouraud's colour or Phong's normal and position interpolated), in local-model
+#: evaluations. Measured with benchmarks/bench_budget.py at 640 x 480: flat stays cheaper
+#: than Gouraud even at 588 k triangles, where flat lights 265 k visible faces and Gouraud
+#: 132 k vertices over 99 k interpolated pixels, so one interpolated pixel costs more than
+#: (265 - 132) / 99 = 1.34 evaluations.
+INTERPOLATION_COST = 1.5
 #: The models in order of increasing accuracy.
 MODEL_ORDER = ("flat", "gouraud", "phong")
 
@@ -127,26 +133,34 @@ def estimate_models(scene: Scene, index: int, terms=None, *, max_faces: int = MA
     else:
         view, from_eye = np.asarray(camera.position, float), True
     width, height = scene.size
-    sums = np.zeros(4)  # sum w * flat, sum w * gouraud, sum w (pixels), faces seen
-    kernels.budget_faces(chosen, prepared.triangles, prepared.points, prepared.vertex_normals, prepared.face_normals,
-                         np.ascontiguousarray(matrix, np.float64), float(width), float(height),
-                         prepared.report.boundary_edges > 0, view, from_eye, *kernels.pack_lights(scene.lights),
-                         *kernels.pack_material(scene.surfaces[index].material, scene.ambient, terms), sums)
-    flat_sum, gouraud_sum, covered, seen = sums
+    per_face = np.empty((len(chosen), 3))  # screen area (0: not seen), flat and Gouraud mean squares
+    # One thread: a few thousand faces take under a millisecond, less than handing them to the pool.
+    kernels.budget_faces(0, len(chosen), chosen, prepared.triangles, prepared.points,
+               prepared.vertex_normals, prepared.face_normals, np.ascontiguousarray(matrix, np.float64),
+               float(width), float(height), prepared.report.boundary_edges > 0, view, from_eye,
+               *kernels.pack_lights(scene.lights), *kernels.pack_material(scene.surfaces[index].material,
+                                                                          scene.ambient, terms), per_face)
+    weight = per_face[:, 0]
+    seen = int(np.count_nonzero(weight))
+    covered = float(weight.sum())
     scale = n_faces / max(len(chosen), 1)
     vertices_per_face = len(prepared.points) / max(n_faces, 1)
     pixels = covered * scale
     costs = {"flat": seen * scale, "gouraud": seen * scale * vertices_per_face + INTERPOLATION_COST * pixels,
              "phong": (1.0 + INTERPOLATION_COST) * pixels}
     if covered <= 0:
-        return ModelEstimate({"flat": 0.0, "gouraud": 0.0}, costs, int(seen))
-
+        return ModelEstimate({"flat": 0.0, "gouraud": 0.0}, costs, seen)
     # A transparent surface's own colour enters the picture weighted by 1 - kt (its
     # largest weight for Kay's model): its error does too.
     material = scene.surfaces[index].material
-    weight = 1.0 - (material.kt_min if material.kay else material.kt)
-
-    def rms(total):
-        return float(weight * 255.0 * np.sqrt(max(total / covered, 0.0)))
-
-    return ModelEstimate({"flat": rms(flat_sum), "gouraud": rms(gouraud_sum)}, costs, int(seen))
+    share = 1.0 - (material.kt_min if material.kay else material.kt)
+    sampled = len(chosen) < n_faces
+    errors = {}
+    for column, model in ((1, "flat"), (2, "gouraud")):
+        square = per_face[:, column]
+        mean = float(np.sum(weight * square) / covered)
+        if sampled:  # the sample's standard error (ratio estimator), added twice: a cautious estimate
+            spread = np.sqrt(np.sum((weight * (square - mean)) ** 2)) / covered
+            mean += 2.0 * spread
+        errors[model] = float(share * 255.0 * np.sqrt(max(mean, 0.0)))
+    return ModelEstimate(errors, costs, seen)

@@ -466,23 +466,25 @@ def _colour_at(px, py, pz, nx, ny, nz, view, view_from_eye, kind, vector, radian
 
 
 @kernel()
-def budget_faces(faces, triangles, points, vertex_normals, face_normals, matrix, width, height, show_back, view,
-                 view_from_eye, kind, vector, radiance, coefficients, clamp, ambient_rgb, kd, ks, shininess, blinn,
-                 flags, sums):
-    """The accuracy budget's sums over sampled faces (see :mod:`shadekit.shading.budget`).
+def budget_faces(start, stop, faces, triangles, points, vertex_normals, face_normals, matrix, width, height, show_back,
+                 view, view_from_eye, kind, vector, radiance, coefficients, clamp, ambient_rgb, kd, ks, shininess,
+                 blinn, flags, out):
+    """The accuracy budget's per-face terms for ``faces[start:stop]`` (see :mod:`shadekit.shading.budget`).
 
-    Per face of ``faces`` seen by the camera (all corners in front, centroid inside the
-    window, counter-clockwise on screen, or clockwise too when ``show_back``): its
-    screen area ``w`` in pixels, the model at its corners (vertex normals), at its
-    centroid with the face normal (flat) and with the renormalised mean vertex normal
-    (Phong), and the per-face mean squared errors of flat and Gouraud against the
-    quadratic through those values. Adds ``w * flat``, ``w * gouraud``, ``w`` and 1 to
-    ``sums[0:4]``.
+    Per face seen by the camera (all corners in front, centroid inside the window,
+    counter-clockwise on screen, or clockwise too when ``show_back``): its screen area
+    ``w`` in pixels, the model at its corners (vertex normals), at its centroid with
+    the face normal (flat) and with the renormalised mean vertex normal (Phong), and
+    the per-face mean squared errors of flat and Gouraud against the quadratic through
+    those values (channels averaged). Writes ``out[k] = (w, flat, gouraud)``; ``w = 0``
+    for a face not seen.
     """
     colours = np.empty((5, 3))
     sx = np.empty(3)
     sy = np.empty(3)
-    for f in faces:
+    for index in range(start, stop):
+        f = faces[index]
+        out[index, 0] = out[index, 1] = out[index, 2] = 0.0
         visible = True
         for k in range(3):
             p = points[triangles[f, k]]
@@ -506,7 +508,6 @@ def budget_faces(faces, triangles, points, vertex_normals, face_normals, matrix,
             side = -1.0
         else:
             continue
-        weight = abs(area)
         gx, gy, gz, nx, ny, nz = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         for k in range(3):
             v = triangles[f, k]
@@ -537,7 +538,6 @@ def budget_faces(faces, triangles, points, vertex_normals, face_normals, matrix,
             gouraud = bubble * bubble / 15.0
             gouraud_square += gouraud / 3.0
             flat_square += ((d0 * d0 + d1 * d1 + d2 * d2 + total * total) / 12.0 + bubble * total / 6.0 + gouraud) / 3.0
-        sums[0] += weight * flat_square
-        sums[1] += weight * gouraud_square
-        sums[2] += weight
-        sums[3] += 1.0
+        out[index, 0] = abs(area)
+        out[index, 1] = flat_square
+        out[index, 2] = gouraud_square
