@@ -13,8 +13,11 @@ the Gouraud value there) and picks the cheapest model expected within the tolera
 scale) of flat, Gouraud and Phong against the number of triangles of the analytic
 ellipsoid, the dashed line the tolerance, and the model ``"auto"`` chose at each level
 as a large ring on its curve: always a model under the line where one exists, the
-cheapest of them. Right: the time of ``"auto"`` (planning included) and of always-Phong
-at each level, medians of the repeats.
+cheapest of them (Phong where none is). Right: the median time of each fixed model and
+of ``"auto"`` (planning included) at each level: auto costs about what the model it
+chose costs, plus a millisecond or two of planning. With a compiled engine the three
+models cost within about 15 % of each other (the rasterization is shared), so what the
+budget buys is a guaranteed accuracy for the least work, not a large saving of time.
 """
 
 # %%
@@ -34,8 +37,9 @@ out_dir = Path(os.environ.get("SHADEKIT_GALLERY_OUT", "gallery_output"))
 out_dir.mkdir(parents=True, exist_ok=True)
 
 tolerance = 1.0
-runs = run_budget_study(ellipsoid_levels=(12, 24, 48, 96, 192), torus_levels=(), size=(320, 240),
-                        tolerance=tolerance, repeats=3)
+size = (480, 360)
+runs = run_budget_study(ellipsoid_levels=(12, 24, 48, 96, 192), torus_levels=(), size=size,
+                        tolerance=tolerance, repeats=5)
 for run in runs:
     print(f"{run.triangles:>8,} triangles: chose {run.chosen:8} error {run.errors['auto']:.3f} "
           f"(estimates flat {run.estimates['flat']:.2f}, gouraud {run.estimates['gouraud']:.2f}); "
@@ -58,14 +62,15 @@ error_axes.axhline(tolerance, color="black", linestyle="--", linewidth=1, label=
 error_axes.set(xlabel="triangles (ellipsoid)", ylabel="RMS error (8-bit grey levels)",
                title="measured error of each model; the budget's choice")
 error_axes.legend(fontsize=9, loc="lower left")
-width = 0.38
+width = 0.2
 positions = range(len(runs))
-time_axes.bar([p - width / 2 for p in positions], [1000 * r.times_s["auto"] for r in runs], width,
-              label='"auto" (planning included)', color="#8172b2")
-time_axes.bar([p + width / 2 for p in positions], [1000 * r.times_s["phong"] for r in runs], width,
-              label="always Phong", color="#c44e52")
-time_axes.set_xticks(list(positions), [f"{r.triangles:,}\n{r.chosen}" for r in runs], fontsize=8)
-time_axes.set(ylabel="median time (ms)", title="time: auto against always-Phong (320 x 240)")
+bars = {"flat": "#4c72b0", "gouraud": "#55a868", "phong": "#c44e52", "auto": "#8172b2"}
+for k, (name, colour) in enumerate(bars.items()):
+    label = '"auto" (planning included)' if name == "auto" else name
+    time_axes.bar([p + (k - 1.5) * width for p in positions], [1000 * r.times_s[name] for r in runs], width,
+                  label=label, color=colour, edgecolor="black" if name == "auto" else "none")
+time_axes.set_xticks(list(positions), [f"{r.triangles:,}\nchose {r.chosen}" for r in runs], fontsize=8)
+time_axes.set(ylabel="median time (ms)", title=f"time of each model and of auto ({size[0]} x {size[1]})")
 time_axes.legend(fontsize=9, loc="upper left")
 figure.tight_layout()
 figure.savefig(out_dir / "accuracy_budget.png", dpi=90)
