@@ -28,7 +28,16 @@ GALLERY_PAGE = "gallery/01_shading/plot_mach_bands.html"
 
 @pytest.fixture(scope="module")
 def site(tmp_path_factory) -> Path:
-    """The site, built offline with warnings as errors (about 40 s)."""
+    """The site, built offline with warnings as errors (about 40 s).
+
+    ``SHADEKIT_DOCS_HTML=DIR`` names a site already built from this checkout with ``-W``
+    (``.ci/run`` builds the whole site, every gallery script run, before the tests): its
+    pages are checked instead of a partial build.
+    """
+    built = os.environ.get("SHADEKIT_DOCS_HTML")
+    if built:
+        assert (Path(built) / "index.html").is_file(), f"SHADEKIT_DOCS_HTML={built!r} holds no built site"
+        return Path(built)
     pytest.importorskip("sphinx", reason="the docs extra is needed: python -m pip install '.[docs]'")
     source = tmp_path_factory.mktemp("site-source")
     ignore = shutil.ignore_patterns("_build", "api", "__pycache__")

@@ -22,6 +22,7 @@ def test_gallery_script_runs_off_screen(script, tmp_path, monkeypatch):
 
     matplotlib.use("Agg")
     monkeypatch.setenv("SHADEKIT_GALLERY_OUT", str(tmp_path))
+    monkeypatch.setenv("SHADEKIT_GALLERY_REPEATS", "1")  # the times are not looked at here; the docs build uses all
     monkeypatch.chdir(tmp_path)
     import matplotlib.pyplot as plt
     import pyvista

@@ -53,7 +53,10 @@ scene = lit_from(0)
 fragments = sk.rasterize(scene)  # once
 
 
-def median_seconds(function, repeat: int = 5) -> float:
+REPEATS = int(os.environ.get("SHADEKIT_GALLERY_REPEATS", "5"))  # SHADEKIT_GALLERY_REPEATS: fewer for the test suite's smoke run (its times are not read)
+
+
+def median_seconds(function, repeat: int = REPEATS) -> float:
     function()
     times = []
     for _ in range(repeat):

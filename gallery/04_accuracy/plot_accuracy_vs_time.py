@@ -46,7 +46,8 @@ pyvista.OFF_SCREEN = True
 out_dir = Path(os.environ.get("SHADEKIT_GALLERY_OUT", "gallery_output"))
 out_dir.mkdir(parents=True, exist_ok=True)
 
-REPEATS = 5  # timed repeats per level and model, after one untimed first call
+# Timed repeats per level and model, after one untimed first call.
+REPEATS = int(os.environ.get("SHADEKIT_GALLERY_REPEATS", "5"))  # SHADEKIT_GALLERY_REPEATS: fewer for the test suite's smoke run (its times are not read)
 sweep = run_accuracy_sweep(out_dir, levels=(6, 12, 24, 48, 96), size=(320, 240), repeats=REPEATS, progress=False)
 print(sweep.table())
 

@@ -53,7 +53,8 @@ out_dir = Path(os.environ.get("SHADEKIT_GALLERY_OUT", "gallery_output"))
 out_dir.mkdir(parents=True, exist_ok=True)
 
 size = (160, 160)
-REPEATS = 3  # timed repeats per level and method, after one untimed first call
+# Timed repeats per level and method, after one untimed first call.
+REPEATS = int(os.environ.get("SHADEKIT_GALLERY_REPEATS", "3"))  # SHADEKIT_GALLERY_REPEATS: fewer for the test suite's smoke run (its times are not read)
 sweep = run_transparency_sweep(out_dir, levels=(8, 16, 32, 64), plane_levels=(1, 4, 16), size=size, repeats=REPEATS,
                                progress=False)
 print(sweep.table())

@@ -46,6 +46,7 @@ from shadekit.meshes import find_mesh
 from shadekit.shadows.comparison import compare_shadows, format_table, shadow_scenes, shadow_table
 
 pv.OFF_SCREEN = True
+REPEATS = int(os.environ.get("SHADEKIT_GALLERY_REPEATS", "3"))  # SHADEKIT_GALLERY_REPEATS: fewer for the test suite's smoke run (its times are not read)
 out = Path(os.environ.get("SHADEKIT_GALLERY_OUT", "gallery_output"))
 out.mkdir(parents=True, exist_ok=True)
 
@@ -62,7 +63,7 @@ scenes = {name.replace("bunny", caster_name): scene
 # scene when the light is among the surfaces) are kept in each comparison's notes.
 comparisons = []
 for name, scene in scenes.items():
-    comparison = compare_shadows(scene, name=name, repeats=3)
+    comparison = compare_shadows(scene, name=name, repeats=REPEATS)
     comparisons.append(comparison)
     for note in comparison.notes:
         print(f"{name}: {note}")

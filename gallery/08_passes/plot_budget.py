@@ -37,9 +37,10 @@ out_dir = Path(os.environ.get("SHADEKIT_GALLERY_OUT", "gallery_output"))
 out_dir.mkdir(parents=True, exist_ok=True)
 
 tolerance = 1.0
+REPEATS = int(os.environ.get("SHADEKIT_GALLERY_REPEATS", "5"))  # SHADEKIT_GALLERY_REPEATS: fewer for the test suite's smoke run (its times are not read)
 size = (480, 360)
 runs = run_budget_study(ellipsoid_levels=(12, 24, 48, 96, 192), torus_levels=(), size=size,
-                        tolerance=tolerance, repeats=5)
+                        tolerance=tolerance, repeats=REPEATS)
 for run in runs:
     print(f"{run.triangles:>8,} triangles: chose {run.chosen:8} error {run.errors['auto']:.3f} "
           f"(estimates flat {run.estimates['flat']:.2f}, gouraud {run.estimates['gouraud']:.2f}); "
