@@ -71,8 +71,8 @@ def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = Tr
     >>> frame = render(default_scene((80, 60)), "phong")
     >>> frame.rgb.shape, frame.to_uint8().dtype
     ((60, 80, 3), dtype('uint8'))
-    >>> render(default_scene((80, 60)), "auto", tolerance=2.0).surface_models  # coarse sphere, flat floor
-    ('phong', 'gouraud')
+    >>> render(default_scene((80, 60)), "auto", tolerance=3.0).surface_models  # the floor's highlight needs Phong
+    ('gouraud', 'phong')
     """
     if not isinstance(scene, Scene):
         raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")

@@ -68,8 +68,8 @@ def test_auto_records_the_choice_of_every_surface_and_mixes_models():
     from shadekit.scenes import default_scene
 
     scene = default_scene((80, 60))
-    current = plan(scene, tolerance=2.0)
-    frame = render(scene, "auto", tolerance=2.0)
+    current = plan(scene, tolerance=3.0)
+    frame = render(scene, "auto", tolerance=3.0)
     assert frame.surface_models == current.models and len(set(frame.surface_models)) == 2
     assert frame.model == "auto" and "auto_rgb" in frame.to_image().cell_data
     # Each surface's pixels are exactly those of a render with its own model.
@@ -117,3 +117,30 @@ def test_the_docs_budget_table_is_what_a_run_gives():
         assert cells[6].endswith(f"({plan(scene, tolerance=1.0).surfaces[0].model})")
         checked += 1
     assert checked == 2
+
+
+def test_a_highlight_inside_one_large_face_is_seen():
+    """The default scene's floor: 18 large faces, a point light's highlight inside them (Gouraud loses it)."""
+    from shadekit.scenes import default_scene
+
+    scene = default_scene((160, 120))
+    floor = plan(scene, tolerance=2.0).surfaces[1]
+    phong = render(scene, "phong")
+    mine = phong.surface_id == 1
+    measured = 255 * np.sqrt(np.mean((render(scene, "gouraud").rgb[mine] - phong.rgb[mine]) ** 2))
+    assert measured > 10 and floor.estimates["errors"]["gouraud"] > 0.8 * measured
+    assert floor.model == "phong"
+
+
+def test_kay_materials_weight_the_error_by_their_most_opaque_kt():
+    import pyvista as pv
+
+    from shadekit.scene import Camera, DirectionalLight, Material, Scene, Surface
+
+    def scene(material):
+        return Scene([Surface(pv.Sphere(theta_resolution=10, phi_resolution=10), material)],
+                     [DirectionalLight((0.3, 0.2, 1.0))], Camera((0, 0, 3)), size=(120, 120))
+
+    opaque = estimate_models(scene(Material(kt=0.0)), 0).errors["flat"]
+    inverted = estimate_models(scene(Material(kt_min=0.9, kt_max=0.1)), 0).errors["flat"]
+    assert inverted == pytest.approx(0.9 * opaque, rel=1e-9)

@@ -344,6 +344,15 @@ def test_every_combination_of_effects_renders_finite_pixels(shadows, kt, kay, in
         assert frame.light_visibility.min() >= 0 and frame.light_visibility.max() <= 1
 
 
+def test_a_ray_with_exactly_max_crossings_crossings_is_not_blocked():
+    from shadekit.transparency.transmission import light_transmission
+
+    scene = glass_caster(light=DirectionalLight((0, 0, 1)))
+    under = [[0.0, 0.0, 0.0]]
+    assert light_transmission(scene, under, max_crossings=2).factor.tolist() == [[0.25]]
+    assert light_transmission(scene, under, max_crossings=1).factor.tolist() == [[0.0]]
+
+
 def test_the_traced_view_through_glass_shows_the_shadows_too():
     lit = render(glass_over_strips(size=(96, 72)), "phong")
     shadowed = render(glass_over_strips(size=(96, 72), shadows="raycast"), "phong")

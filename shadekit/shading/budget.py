@@ -10,8 +10,11 @@ the course's model evaluated by the shading kernels:
 - ``c_p``: the Phong colour at the centroid, with the interpolated (renormalised)
   normal: the best available stand-in for the exact colour there.
 
-Across the face the exact colour is modelled as the quadratic through the three
-vertex colours whose value at the centroid is ``c_p``: ``e(λ) = Σ λ_i c_i + k B(λ)``
+A face larger than a few pixels is judged directly: the Phong colour at the centroids
+of equal sub-triangles about three pixels apart on screen (the midpoint rule) against
+flat's constant and Gouraud's interpolation there, averaged (a highlight inside one large face, which the corners and the centroid
+miss, is seen). For a smaller face, the exact colour is modelled as the quadratic
+through the three vertex colours whose value at the centroid is ``c_p``: ``e(λ) = Σ λ_i c_i + k B(λ)``
 with the bubble ``B = λ1 λ2 + λ2 λ3 + λ3 λ1`` and ``k = 3 (c_p - mean c_i)``. Averaging
 the squared error of each model over the triangle (moments of the barycentrics:
 ``E[λ_i^2] = 1/6``, ``E[λ_i λ_j] = 1/12``, ``E[λ_i B] = 1/12``, ``E[B^2] = 1/15``):
@@ -27,7 +30,7 @@ sampled, the mean square is raised by twice its standard error (the sample's spr
 so that a mesh whose error lies in a few faces (a small highlight) is not judged by
 a lucky sample. Times ``1 - kt`` for a
 transparent surface, whose own colour enters the composite with that weight
-(``1 - kt_min`` for Kay's, its largest). Phong is not estimated
+(``1 - min(kt_min, kt_max)`` for Kay's, its largest). Phong is not estimated
 (nothing in the scene is more accurate to compare it with); it is the fallback when
 neither cheaper model is expected to meet the tolerance.
 
@@ -153,7 +156,7 @@ def estimate_models(scene: Scene, index: int, terms=None, *, max_faces: int = MA
     # A transparent surface's own colour enters the picture weighted by 1 - kt (its
     # largest weight for Kay's model): its error does too.
     material = scene.surfaces[index].material
-    share = 1.0 - (material.kt_min if material.kay else material.kt)
+    share = 1.0 - (min(material.kt_min, material.kt_max) if material.kay else material.kt)
     sampled = len(chosen) < n_faces
     errors = {}
     for column, model in ((1, "flat"), (2, "gouraud")):

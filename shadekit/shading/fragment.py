@@ -527,6 +527,8 @@ def scanline_gouraud(scene: Scene, fragments: Fragments, *, plan=None, visibilit
                read_only_view(fragments.face_id.reshape(n), np.int64), read_only_view(fragments.front_facing.reshape(n), np.bool_),
                read_only_view(geometry.face_offsets, np.int64), read_only_view(geometry.triangles, np.int64), *needs, grain=GRAIN)
     n_lights = len(scene.lights)
+    if n_lights == 0:
+        visibility = None  # no light to share out
     # Without visibility all lights are walked together; with it, one light at a time (one-hot shares).
     shares = [None] if visibility is None else [np.eye(n_lights)[:, [light]] * np.ones((1, n_points))
                                                  for light in range(n_lights)]

@@ -465,23 +465,35 @@ def _colour_at(px, py, pz, nx, ny, nz, view, view_from_eye, kind, vector, radian
             out[slot, c] += radiance[li, c] * (dw * kd[c] + sw * ks[c])
 
 
+#: Lattice spacing (pixels, about) at which the budget samples a face larger than a few pixels,
+#: and the largest lattice order (points per edge - 1) it uses.
+BUDGET_SPACING, BUDGET_MAX_ORDER = 4.0, 8
+
+
 @kernel()
 def budget_faces(start, stop, faces, triangles, points, vertex_normals, face_normals, matrix, width, height, show_back,
                  view, view_from_eye, kind, vector, radiance, coefficients, clamp, ambient_rgb, kd, ks, shininess,
                  blinn, flags, out):
     """The accuracy budget's per-face terms for ``faces[start:stop]`` (see :mod:`shadekit.shading.budget`).
 
-    Per face seen by the camera (all corners in front, centroid inside the window,
-    counter-clockwise on screen, or clockwise too when ``show_back``): its screen area
-    ``w`` in pixels, the model at its corners (vertex normals), at its centroid with
-    the face normal (flat) and with the renormalised mean vertex normal (Phong), and
-    the per-face mean squared errors of flat and Gouraud against the quadratic through
-    those values (channels averaged). Writes ``out[k] = (w, flat, gouraud)``; ``w = 0``
-    for a face not seen.
+    Per face seen by the camera (all corners in front of the eye, the centroid inside
+    the depth range, some of it in the window, counter-clockwise on screen, or
+    clockwise too when ``show_back``): its screen area ``w`` in pixels (the part in
+    the window, for a large face) and the mean squared errors of
+    flat and Gouraud (channels averaged) against the Phong colour, the best stand-in
+    for the exact one. A face of a few pixels is judged by the quadratic through its
+    corner colours and its centroid's Phong colour (the barycentric moments); a
+    larger one by the Phong colour at the centroids of ``order^2`` equal sub-triangles in
+    screen space, about :data:`BUDGET_SPACING` pixels apart (the midpoint rule: a
+    highlight inside one large face is seen, and the points are spread as the pixels are,
+    perspective included).
+    Writes ``out[k] = (w, flat, gouraud)``; ``w = 0`` for a face not seen.
     """
     colours = np.empty((5, 3))
+    sample = np.empty((1, 3))
     sx = np.empty(3)
     sy = np.empty(3)
+    sw = np.empty(3)
     for index in range(start, stop):
         f = faces[index]
         out[index, 0] = out[index, 1] = out[index, 2] = 0.0
@@ -496,10 +508,20 @@ def budget_faces(start, stop, faces, triangles, points, vertex_normals, face_nor
             cy = matrix[1, 0] * p[0] + matrix[1, 1] * p[1] + matrix[1, 2] * p[2] + matrix[1, 3]
             sx[k] = (cx / cw + 1.0) * 0.5 * width
             sy[k] = (cy / cw + 1.0) * 0.5 * height
+            sw[k] = cw
         if not visible:
             continue
-        mx, my = (sx[0] + sx[1] + sx[2]) / 3.0, (sy[0] + sy[1] + sy[2]) / 3.0
-        if not (0.0 <= mx <= width and 0.0 <= my <= height):
+        if (max(sx[0], sx[1], sx[2]) < 0.0 or min(sx[0], sx[1], sx[2]) > width or max(sy[0], sy[1], sy[2]) < 0.0
+                or min(sy[0], sy[1], sy[2]) > height):
+            continue  # wholly outside the window
+        # The centroid inside the depth range too (a parallel camera has w = 1 everywhere).
+        a, b, c = triangles[f, 0], triangles[f, 1], triangles[f, 2]
+        gx = (points[a, 0] + points[b, 0] + points[c, 0]) / 3.0
+        gy = (points[a, 1] + points[b, 1] + points[c, 1]) / 3.0
+        gz = (points[a, 2] + points[b, 2] + points[c, 2]) / 3.0
+        cz = matrix[2, 0] * gx + matrix[2, 1] * gy + matrix[2, 2] * gz + matrix[2, 3]
+        cw = matrix[3, 0] * gx + matrix[3, 1] * gy + matrix[3, 2] * gz + matrix[3, 3]
+        if not -cw <= cz <= cw:
             continue
         area = 0.5 * ((sx[1] - sx[0]) * (sy[2] - sy[0]) - (sx[2] - sx[0]) * (sy[1] - sy[0]))
         if area > 0.0:
@@ -508,36 +530,80 @@ def budget_faces(start, stop, faces, triangles, points, vertex_normals, face_nor
             side = -1.0
         else:
             continue
-        gx, gy, gz, nx, ny, nz = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         for k in range(3):
             v = triangles[f, k]
-            px, py, pz = points[v, 0], points[v, 1], points[v, 2]
-            gx += px / 3.0
-            gy += py / 3.0
-            gz += pz / 3.0
-            vnx, vny, vnz = side * vertex_normals[v, 0], side * vertex_normals[v, 1], side * vertex_normals[v, 2]
-            nx += vnx
-            ny += vny
-            nz += vnz
-            _colour_at(px, py, pz, vnx, vny, vnz, view, view_from_eye, kind, vector, radiance, coefficients, clamp,
-                       ambient_rgb, kd, ks, shininess, blinn, flags, colours, k)
+            _colour_at(points[v, 0], points[v, 1], points[v, 2], side * vertex_normals[v, 0],
+                       side * vertex_normals[v, 1], side * vertex_normals[v, 2], view, view_from_eye, kind, vector,
+                       radiance, coefficients, clamp, ambient_rgb, kd, ks, shininess, blinn, flags, colours, k)
         _colour_at(gx, gy, gz, side * face_normals[f, 0], side * face_normals[f, 1], side * face_normals[f, 2], view,
                    view_from_eye, kind, vector, radiance, coefficients, clamp, ambient_rgb, kd, ks, shininess, blinn,
                    flags, colours, 3)
-        length = math.sqrt(nx * nx + ny * ny + nz * nz)
-        if length > 0.0:
-            nx, ny, nz = nx / length, ny / length, nz / length
-        _colour_at(gx, gy, gz, nx, ny, nz, view, view_from_eye, kind, vector, radiance, coefficients, clamp,
-                   ambient_rgb, kd, ks, shininess, blinn, flags, colours, 4)
+        order = min(BUDGET_MAX_ORDER, int(math.ceil(math.sqrt(abs(area)) / BUDGET_SPACING)))
         flat_square, gouraud_square = 0.0, 0.0
-        for c in range(3):
-            mean = (colours[0, c] + colours[1, c] + colours[2, c]) / 3.0
-            bubble = 3.0 * (colours[4, c] - mean)
-            d0, d1, d2 = colours[0, c] - colours[3, c], colours[1, c] - colours[3, c], colours[2, c] - colours[3, c]
-            total = d0 + d1 + d2
-            gouraud = bubble * bubble / 15.0
-            gouraud_square += gouraud / 3.0
-            flat_square += ((d0 * d0 + d1 * d1 + d2 * d2 + total * total) / 12.0 + bubble * total / 6.0 + gouraud) / 3.0
-        out[index, 0] = abs(area)
+        seen = abs(area)
+        if order <= 2:
+            mx, my = (sx[0] + sx[1] + sx[2]) / 3.0, (sy[0] + sy[1] + sy[2]) / 3.0
+            if not (0.0 <= mx <= width and 0.0 <= my <= height):
+                continue  # a small face counts when its centroid is in the window
+            nx = side * (vertex_normals[a, 0] + vertex_normals[b, 0] + vertex_normals[c, 0])
+            ny = side * (vertex_normals[a, 1] + vertex_normals[b, 1] + vertex_normals[c, 1])
+            nz = side * (vertex_normals[a, 2] + vertex_normals[b, 2] + vertex_normals[c, 2])
+            length = math.sqrt(nx * nx + ny * ny + nz * nz)
+            if length > 0.0:
+                nx, ny, nz = nx / length, ny / length, nz / length
+            _colour_at(gx, gy, gz, nx, ny, nz, view, view_from_eye, kind, vector, radiance, coefficients, clamp,
+                       ambient_rgb, kd, ks, shininess, blinn, flags, colours, 4)
+            for ch in range(3):
+                mean = (colours[0, ch] + colours[1, ch] + colours[2, ch]) / 3.0
+                bubble = 3.0 * (colours[4, ch] - mean)
+                d0, d1, d2 = (colours[0, ch] - colours[3, ch], colours[1, ch] - colours[3, ch],
+                              colours[2, ch] - colours[3, ch])
+                total = d0 + d1 + d2
+                gouraud = bubble * bubble / 15.0
+                gouraud_square += gouraud / 3.0
+                flat_square += ((d0 * d0 + d1 * d1 + d2 * d2 + total * total) / 12.0 + bubble * total / 6.0
+                                + gouraud) / 3.0
+        else:
+            # The midpoint rule on the face cut into order^2 equal triangles in screen space (so
+            # that the points are spread as the pixels are): each small triangle's centroid,
+            # taken to perspective-correct weights. Up triangles: i + j + k = order - 1, centroid
+            # (i + 1/3, j + 1/3, k + 1/3) / order; down triangles: i + j + k = order - 2, (+ 2/3).
+            count, inside = 0, 0
+            for shift in range(2):
+                offset = (1.0 + shift) / 3.0
+                for i in range(order - shift):
+                    for j in range(order - shift - i):
+                        count += 1
+                        s0, s1 = (i + offset) / order, (j + offset) / order
+                        s2 = 1.0 - s0 - s1
+                        lx = s0 * sx[0] + s1 * sx[1] + s2 * sx[2]
+                        ly = s0 * sy[0] + s1 * sy[1] + s2 * sy[2]
+                        if not (0.0 <= lx <= width and 0.0 <= ly <= height):
+                            continue  # off the window: its pixels are not drawn
+                        inside += 1
+                        q0, q1, q2 = s0 / sw[0], s1 / sw[1], s2 / sw[2]
+                        total_q = q0 + q1 + q2
+                        w0, w1, w2 = q0 / total_q, q1 / total_q, q2 / total_q
+                        px = w0 * points[a, 0] + w1 * points[b, 0] + w2 * points[c, 0]
+                        py = w0 * points[a, 1] + w1 * points[b, 1] + w2 * points[c, 1]
+                        pz = w0 * points[a, 2] + w1 * points[b, 2] + w2 * points[c, 2]
+                        nx = side * (w0 * vertex_normals[a, 0] + w1 * vertex_normals[b, 0] + w2 * vertex_normals[c, 0])
+                        ny = side * (w0 * vertex_normals[a, 1] + w1 * vertex_normals[b, 1] + w2 * vertex_normals[c, 1])
+                        nz = side * (w0 * vertex_normals[a, 2] + w1 * vertex_normals[b, 2] + w2 * vertex_normals[c, 2])
+                        length = math.sqrt(nx * nx + ny * ny + nz * nz)
+                        if length > 0.0:
+                            nx, ny, nz = nx / length, ny / length, nz / length
+                        _colour_at(px, py, pz, nx, ny, nz, view, view_from_eye, kind, vector, radiance, coefficients,
+                                   clamp, ambient_rgb, kd, ks, shininess, blinn, flags, sample, 0)
+                        for ch in range(3):
+                            gouraud = w0 * colours[0, ch] + w1 * colours[1, ch] + w2 * colours[2, ch]
+                            flat_square += (sample[0, ch] - colours[3, ch]) ** 2 / 3.0
+                            gouraud_square += (sample[0, ch] - gouraud) ** 2 / 3.0
+            if inside == 0:
+                continue
+            flat_square /= inside
+            gouraud_square /= inside
+            seen = abs(area) * inside / count  # the share of the face in the window
+        out[index, 0] = seen
         out[index, 1] = flat_square
         out[index, 2] = gouraud_square

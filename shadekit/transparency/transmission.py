@@ -165,8 +165,9 @@ def light_transmission(scene: Scene, points, *, model="phong", max_crossings: in
             crossings[row, ray] += 1
             t_min[ray] = hits.t[found] + step[ray]
             active = ray[kt > 0]
-        else:
-            factor[row, active] = 0.0  # more crossings than followed: taken as blocked
+        if active.size:  # followed max_crossings crossings: a further one is taken as blocking
+            more = closest_hit(bvh, origins[active], directions[active], t_min=t_min[active], t_max=t_max[active]).hit
+            factor[row, active[more]] = 0.0
     return LightTransmission(factor, crossings)
 
 
