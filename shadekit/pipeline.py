@@ -17,6 +17,7 @@ from shadekit.plan import plan as make_plan
 from shadekit.raster.rasterize import list_barycentric, rasterize_layers, rasterize_with_weights
 from shadekit.scene import Scene
 from shadekit.shading.fragment import Frame, fragment_positions, list_positions, scanline_gouraud, shade_fragments
+from shadekit.shadows.visibility import analytic_method
 from shadekit.transparency.composite import ORDERS, composite_frame
 from shadekit.transparency.refraction import refraction_pass
 from shadekit.transparency.transmission import light_visibility
@@ -123,7 +124,7 @@ def _render_layers(scene: Scene, current, model: str, perspective_correct: bool,
         share, counts = light_visibility(scene, positions, method=current.shadow_method, model=models)
     refracted = None
     if current.runs("refraction"):
-        shadows = current.shadow_method.removeprefix("stencil-") if current.runs("visibility") else None
+        shadows = analytic_method(current.shadow_method) if current.runs("visibility") else None
         refracted = refraction_pass(scene, layers, models, shadows=shadows)
     frame = composite_frame(scene, layers, weights, model if model != "auto" else models, order=order,
                             visibility=share, plan=current, keep=None if refracted is None else refracted.keep,

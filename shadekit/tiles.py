@@ -31,6 +31,7 @@ from shadekit.plan import plan as make_plan
 from shadekit.raster.rasterize import rasterize_window, screen_triangles
 from shadekit.scene import Scene
 from shadekit.shading.fragment import fragment_positions, shade_mixed
+from shadekit.shadows.visibility import analytic_method
 
 __all__ = ["DEFAULT_TILE", "render_tiles", "render_to_png", "tile_size_for"]
 
@@ -105,7 +106,7 @@ def render_tiles(scene: Scene, model: str = "phong", *, tile: int | None = None,
     interpolates = any(m != "flat" for m in models)
     method = current.shadow_method
     if method is not None:
-        method = method.removeprefix("stencil-")  # the stencil counts need the whole depth buffer
+        method = analytic_method(method)  # the stencil counts need the whole depth buffer
     for row0 in range(0, height, tile):
         for col0 in range(0, width, tile):
             window = (col0, row0, min(tile, width - col0), min(tile, height - row0))

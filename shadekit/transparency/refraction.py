@@ -55,7 +55,7 @@ from shadekit._validate import as_choice, freeze
 from shadekit.geometry.camera import pixel_ray_ends
 from shadekit.lighting import illuminate
 from shadekit.scene import Scene
-from shadekit.shading.fragment import list_positions
+from shadekit.shading.fragment import list_positions, surface_models
 from shadekit.shadows.rays import closest_hit, ray_offset, scene_bvh
 from shadekit.terms import scene_terms
 from shadekit.transparency.kay import material_transmission, view_normal_z
@@ -542,11 +542,7 @@ def refraction_pass(scene: Scene, layers, model="phong", *, max_depth: int = MAX
     """
     if not isinstance(scene, Scene):
         raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
-    models = (model,) * len(scene.surfaces) if isinstance(model, str) else tuple(model)
-    if len(models) != len(scene.surfaces):
-        raise ValueError(f"model must be one model or one per surface ({len(scene.surfaces)}), got {model!r}")
-    for one in models:
-        as_choice(one, "model", ("flat", "gouraud", "phong"))
+    models = surface_models(scene, model)
     width, height = scene.size
     n = layers.n_fragments
     index_of_surface = np.array([s.material.refractive_index if s.material.refracts else 1.0 for s in scene.surfaces])

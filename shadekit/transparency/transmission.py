@@ -19,15 +19,17 @@ once.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
-from shadekit._validate import as_choice, freeze
+from shadekit._validate import freeze
 from shadekit.scene import Scene
 from shadekit.shadows.masks import rays_to_light, viewer_side
 from shadekit.shadows.visibility import opaque_shadow_counts
-from shadekit.shadows.rays import build_bvh, closest_hit, ray_offset
+from shadekit.shading.fragment import surface_models
+from shadekit.shadows.rays import closest_hit, ray_offset, scene_bvh
 from shadekit.transparency.kay import material_transmission
 
 __all__ = ["LightTransmission", "light_transmission", "light_visibility", "MAX_CROSSINGS"]
@@ -53,17 +55,6 @@ class LightTransmission:
 
     def __post_init__(self):
         freeze(self)
-
-
-def _transparent_bvh(scene: Scene, indices):
-    points, triangles, base = [], [], 0
-    for index in indices:
-        prepared = scene.surfaces[index].prepared
-        points.append(prepared.points)
-        triangles.append(prepared.triangles + base)
-        base += len(prepared.points)
-    offsets = np.concatenate([[0], np.cumsum([len(t) for t in triangles])])
-    return build_bvh(np.concatenate(points), np.concatenate(triangles), face_offsets=offsets)
 
 
 def _crossing_kt(scene: Scene, indices, bvh, triangle, barycentric, directions, models) -> np.ndarray:
@@ -125,11 +116,7 @@ def light_transmission(scene: Scene, points, *, model="phong", max_crossings: in
     """
     if not isinstance(scene, Scene):
         raise TypeError(f"scene must be a Scene, got {type(scene).__name__}")
-    models = (model,) * len(scene.surfaces) if isinstance(model, str) else tuple(model)
-    if len(models) != len(scene.surfaces):
-        raise ValueError(f"model must be one model or one per surface ({len(scene.surfaces)}), got {model!r}")
-    for one in models:
-        as_choice(one, "model", ("flat", "gouraud", "phong"))
+    models = surface_models(scene, model)
     if not isinstance(max_crossings, (int, np.integer)) or isinstance(max_crossings, bool) or max_crossings < 1:
         raise ValueError(f"max_crossings must be an integer >= 1, got {max_crossings!r}")
     points = np.asarray(points, dtype=np.float64)
@@ -143,7 +130,8 @@ def light_transmission(scene: Scene, points, *, model="phong", max_crossings: in
         return LightTransmission(factor, crossings)
     if not np.isfinite(points).all():
         raise ValueError("points must be finite")
-    bvh = _transparent_bvh(scene, indices)
+    # Surface slot k of this BVH is indices[k]: locate() maps its triangles back through them.
+    bvh = scene_bvh(dataclasses.replace(scene, surfaces=[scene.surfaces[i] for i in indices]))
     seen, _, scale = viewer_side(scene, points)
     for row, light in enumerate(scene.lights):
         origins, directions, t_max = rays_to_light(seen, light, scale)
