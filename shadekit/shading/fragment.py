@@ -464,10 +464,9 @@ def fragment_positions(scene: Scene, fragments: Fragments) -> np.ndarray:
         raise ValueError("fragments must be perspective-correct: positions are where the fragment is")
     height, width = fragments.face_id.shape
     positions = np.full((height, width, 3), np.nan)
-    for index, surface in enumerate(scene.surfaces):
-        rows, cols = np.nonzero(fragments.surface_id == index)
-        corners = surface.prepared.points[surface.prepared.triangles[fragments.face_id[rows, cols]]]
-        positions[rows, cols] = np.einsum("ij,ijk->ik", fragments.barycentric[rows, cols], corners)
+    covered = fragments.coverage
+    positions[covered] = list_positions(scene, fragments.surface_id[covered], fragments.face_id[covered],
+                                        fragments.barycentric[covered])
     return positions
 
 
