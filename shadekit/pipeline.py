@@ -113,19 +113,24 @@ def render(scene: Scene, model: str = "phong", *, perspective_correct: bool = Tr
 
 
 def _render_layers(scene: Scene, current, model: str, perspective_correct: bool, order: str) -> Frame:
-    """The transparent route: every layer rasterized, visibility, shade, composite, refraction."""
+    """The transparent route: every layer rasterized, refraction (where the lists stop), visibility, shade, composite."""
     models = current.models
     layers = rasterize_layers(scene, perspective_correct=True)
     weights = list_barycentric(layers, perspective_correct=perspective_correct)
-    share = counts = None
-    if current.runs("visibility"):
-        positions = list_positions(scene, layers.fragment_surface_id, layers.fragment_face_id,
-                                   layers.fragment_barycentric)
-        share, counts = light_visibility(scene, positions, method=current.shadow_method, model=models)
     refracted = None
     if current.runs("refraction"):
         shadows = analytic_method(current.shadow_method) if current.runs("visibility") else None
         refracted = refraction_pass(scene, layers, models, shadows=shadows)
+    share = counts = None
+    if current.runs("visibility"):
+        # Only the fragments that are composited: behind a refracting one the light arrives traced.
+        kept = np.ones(layers.n_fragments, bool) if refracted is None else refracted.keep
+        positions = list_positions(scene, layers.fragment_surface_id[kept], layers.fragment_face_id[kept],
+                                   layers.fragment_barycentric[kept])
+        share = np.ones((len(scene.lights), layers.n_fragments))
+        counts = np.zeros((len(scene.lights), layers.n_fragments), np.int64)
+        share[:, kept], counts[:, kept] = light_visibility(scene, positions, method=current.shadow_method,
+                                                           model=models)
     frame = composite_frame(scene, layers, weights, model if model != "auto" else models, order=order,
                             visibility=share, plan=current, keep=None if refracted is None else refracted.keep,
                             behind=None if refracted is None else refracted.behind)

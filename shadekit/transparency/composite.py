@@ -137,18 +137,18 @@ def _composite_chunk(start, stop, colors, transmission, offsets, rgb, transmitta
             transmittance[p] *= kt
 
 
-def _list_transmission(scene: Scene, layers: LayeredFragments, model, weights) -> np.ndarray:
-    """(n,) kt of every listed fragment (see :func:`fragment_transmission`); ``model`` one or one per surface."""
+def _list_transmission(scene: Scene, surface_id, face_id, model, weights) -> np.ndarray:
+    """(n,) kt of fragments given one per row (see :func:`fragment_transmission`); ``model`` one or one per surface."""
     models = surface_models(scene, model)
-    transmission = np.zeros(layers.n_fragments)
+    transmission = np.zeros(len(surface_id))
     view = scene.camera.view_matrix()
-    for index, selected in _surface_groups(layers.fragment_surface_id, len(scene.surfaces)):
+    for index, selected in _surface_groups(surface_id, len(scene.surfaces)):
         surface = scene.surfaces[index]
         material = surface.material
         if not material.kay:
             transmission[selected] = material.kt
             continue
-        faces = layers.fragment_face_id[selected]
+        faces = face_id[selected]
         prepared = surface.prepared
         if models[index] == "flat":
             normals = prepared.face_normals[faces]
@@ -210,7 +210,8 @@ def fragment_transmission(scene: Scene, layers: LayeredFragments, model: str = "
     as_choice(model, "model", MODELS)
     weights = layers.fragment_barycentric if barycentric is None else layers.from_layers(
         np.asarray(barycentric, dtype=np.float64))
-    return layers.to_layers(_list_transmission(scene, layers, model, weights), 0.0)
+    return layers.to_layers(_list_transmission(scene, layers.fragment_surface_id, layers.fragment_face_id, model,
+                                               weights), 0.0)
 
 
 def painter_keys(scene: Scene, layers: LayeredFragments) -> np.ndarray:
@@ -339,15 +340,18 @@ def composite_frame(scene: Scene, layers: LayeredFragments, weights, model, *, o
     """
     width, height = scene.size
     weights = np.asarray(weights, dtype=np.float64)
-    terms = shade_fragment_list(scene, model, layers.fragment_surface_id, layers.fragment_face_id,
-                                layers.fragment_barycentric, layers.fragment_front_facing,
-                                screen_barycentric=weights, visibility=visibility, plan=plan)
-    transmission = _list_transmission(scene, layers, model, weights)
     offsets, pixel = layers.offsets, layers.pixel
-    if keep is not None:
+    surface_id, face_id = layers.fragment_surface_id, layers.fragment_face_id
+    barycentric, front_facing = layers.fragment_barycentric, layers.fragment_front_facing
+    if keep is not None:  # only the kept fragments are shaded
         keep = np.asarray(keep, dtype=bool)
-        transmission, terms, pixel = transmission[keep], tuple(term[keep] for term in terms), pixel[keep]
+        surface_id, face_id, barycentric, front_facing, weights, pixel = (
+            a[keep] for a in (surface_id, face_id, barycentric, front_facing, weights, pixel))
+        visibility = None if visibility is None else np.asarray(visibility)[:, keep]
         offsets = np.concatenate([[0], np.cumsum(np.bincount(pixel, minlength=width * height))]).astype(np.int64)
+    terms = shade_fragment_list(scene, model, surface_id, face_id, barycentric, front_facing,
+                                screen_barycentric=weights, visibility=visibility, plan=plan)
+    transmission = _list_transmission(scene, surface_id, face_id, model, weights)
     if order == "painter" and layers.n_layers > 1:
         # Nearest-painted first: sort each pixel's fragments by their triangle's key
         # (ascending = nearest centre first, ties in depth order).
